@@ -1,0 +1,62 @@
+# tirerr — set-up, tests, runs. `make test` and `make run` do all the set-up on a fresh machine.
+PY      ?= python3
+VENV    ?= .venv
+BIN     := $(VENV)/bin
+STAMP   := $(VENV)/.installed
+CONFIG  ?= configs/quickstart.yaml
+SPEEDS  ?= 30 60 90
+SURFACES ?= smooth_runway rough_runway
+PYTEST_ARGS ?=
+
+.PHONY: test test-fast run bench lint clean verify sweep paper install
+
+$(BIN)/python:
+	$(PY) -m venv $(VENV)
+
+$(STAMP): $(BIN)/python pyproject.toml
+	$(BIN)/python -m pip install -q --upgrade pip >/dev/null 2>&1 || true
+	$(BIN)/python -m pip install -q -e '.[dev]'
+	touch $(STAMP)
+
+install: $(STAMP)
+
+## make test: create .venv, install with the dev extra, run the whole suite (slow cases at small size)
+test: $(STAMP)
+	$(BIN)/python -m pytest -q $(PYTEST_ARGS)
+
+## make test-fast: skip the end-to-end cases
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -q -m "not slow" $(PYTEST_ARGS)
+
+## make run: install, run the quick-start config through every stage, write the report
+run: $(STAMP)
+	$(BIN)/tirerr run $(CONFIG)
+
+verify: $(STAMP)
+	$(BIN)/tirerr verify
+
+## make bench: solver (and stage) benchmarks, printing figures
+bench: $(STAMP)
+	$(BIN)/tirerr bench --json runs/bench.json
+	$(BIN)/python -m tirerr_cli.road.bench
+
+lint: $(STAMP)
+	$(BIN)/ruff check tirerr_cli tests
+
+## make sweep SPEEDS="30 60 90" SURFACES="smooth_runway rough_runway" (parallel with make -j)
+SWEEP_POINTS := $(foreach s,$(SPEEDS),$(foreach r,$(SURFACES),sweep-$(s)-$(r)))
+sweep: $(SWEEP_POINTS)
+	$(BIN)/python -m tirerr_cli.post.sweep_collect runs/sweep
+$(SWEEP_POINTS): sweep-%: $(STAMP)
+	$(BIN)/tirerr run configs/paper/rough_runway_30.yaml \
+	  --set vehicle.speed_kmh=$(word 1,$(subst -, ,$*)) --set road.surface=$(word 2,$(subst -, ,$*)) \
+	  --set name=$(word 2,$(subst -, ,$*))_$(word 1,$(subst -, ,$*)) --out runs/sweep/$*
+
+## make paper: the paper's whole study into one sweep report
+paper: $(STAMP)
+	$(BIN)/tirerr sweep configs/sweeps/paper.yaml
+
+clean:
+	rm -rf runs/* build *.egg-info .pytest_cache .ruff_cache
+	touch runs/.gitkeep
+	find . -name __pycache__ -prune -exec rm -rf {} +

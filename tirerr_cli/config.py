@@ -1,0 +1,174 @@
+"""Run configuration: YAML with `extends:` deep-merge and `--set dotted.key=value` overrides,
+validated against a strict schema (CONTRACT: Config).
+
+Every problem the user can cause is raised as :class:`ConfigError`, whose message names the
+key path and what is allowed; the CLI turns it into one line on stderr and exit status 2.
+"""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import Field, ValidationError
+
+from .materials.schema import MaterialsCfg
+from .mesh.schema import TyreCfg
+from .road.schema import RoadCfg
+from .schema_base import Strict, is_path_key
+from .sim.schema import ContactCfg, SimulationCfg, VehicleCfg
+
+
+class ConfigError(Exception):
+    """Bad user input (config, data file, command-line value): exit status 2, no traceback."""
+
+
+class Config(Strict):
+    name: str = Field("run", min_length=1, pattern=r"^[A-Za-z0-9_.\-]+$")
+    output_dir: str = "runs"
+    materials: MaterialsCfg = MaterialsCfg()
+    tyre: TyreCfg = TyreCfg()
+    vehicle: VehicleCfg = VehicleCfg()
+    road: RoadCfg = RoadCfg()
+    contact: ContactCfg = ContactCfg()
+    simulation: SimulationCfg = SimulationCfg()
+
+
+def _read_yaml(path: Path) -> dict:
+    if not path.is_file():
+        raise ConfigError(f"config file not found: {path}")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" line {mark.line + 1}" if mark is not None else ""
+        raise ConfigError(f"{path}:{where} is not valid YAML ({getattr(exc, 'problem', exc)})")
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: the top level must be a mapping of keys, got {type(data).__name__}")
+    return data
+
+
+def _resolve_paths(node: Any, base: Path) -> Any:
+    """Make relative data-file paths absolute against the directory of the YAML naming them."""
+    if isinstance(node, dict):
+        out = {}
+        for k, v in node.items():
+            if isinstance(k, str) and is_path_key(k) and isinstance(v, str) and v:
+                p = Path(v).expanduser()
+                out[k] = str(p if p.is_absolute() else (base / p).resolve())
+            else:
+                out[k] = _resolve_paths(v, base)
+        return out
+    if isinstance(node, list):
+        return [_resolve_paths(v, base) for v in node]
+    return node
+
+
+def deep_merge(base: dict, over: dict) -> dict:
+    """Mappings merge key by key; any other value (lists included) replaces."""
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = deep_merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def load_raw(path: str | Path, _seen: tuple[Path, ...] = ()) -> dict:
+    """Read a config file, following `extends:` chains (relative to the file that names them)."""
+    path = Path(path).expanduser().resolve()
+    if path in _seen:
+        raise ConfigError(f"extends: cycle through {path}")
+    data = _resolve_paths(_read_yaml(path), path.parent)
+    parent = data.pop("extends", None)
+    if parent is None:
+        return data
+    if not isinstance(parent, str):
+        raise ConfigError(f"{path}: extends must be a path to a base config, got {parent!r}")
+    ppath = Path(parent).expanduser()
+    if not ppath.is_absolute():
+        ppath = path.parent / ppath
+    if not ppath.is_file():
+        raise ConfigError(f"{path}: extends: base config not found: {ppath}")
+    return deep_merge(load_raw(ppath, _seen + (path,)), data)
+
+
+def apply_set(data: dict, assignment: str) -> dict:
+    """Apply one `dotted.key=value` override; the value is parsed as YAML."""
+    if "=" not in assignment:
+        raise ConfigError(f"--set '{assignment}': expected dotted.key=value")
+    key, _, text = assignment.partition("=")
+    key = key.strip()
+    parts = key.split(".")
+    if not key or any(not p for p in parts):
+        raise ConfigError(f"--set '{assignment}': expected dotted.key=value")
+    try:
+        value = yaml.safe_load(text) if text.strip() else None
+    except yaml.YAMLError:
+        value = text
+    if isinstance(value, str) and is_path_key(parts[-1]):
+        value = str(Path(value).expanduser().resolve())
+    out = copy.deepcopy(data)
+    node = out
+    for p in parts[:-1]:
+        nxt = node.get(p)
+        if nxt is None:
+            nxt = node[p] = {}
+        if not isinstance(nxt, dict):
+            raise ConfigError(f"--set {key}: '{p}' is a value, not a section")
+        node = nxt
+    node[parts[-1]] = value
+    return out
+
+
+def _format_validation(exc: ValidationError) -> str:
+    lines = []
+    for err in exc.errors():
+        loc = ".".join(str(p) for p in err["loc"] if not str(p).startswith("function-after"))
+        # pydantic names the branch of a union in the path ("float", "literal['auto']"); a
+        # user thinks in keys, so drop those.
+        loc = ".".join(p for p in loc.split(".") if not (p in ("float", "int", "str") or p.startswith(("literal[", "tuple["))))
+        msg = err["msg"]
+        if err["type"] == "extra_forbidden":
+            msg = "unknown key"
+        msg = msg.removeprefix("Value error, ")
+        got = err.get("input")
+        if err["type"] not in ("extra_forbidden", "missing") and not isinstance(got, dict):
+            msg = f"{msg} (got {got!r})"
+        lines.append(f"{loc or '<top>'}: {msg}")
+    # One message for the user: the first problem, with a count of the rest.
+    more = f" (and {len(lines) - 1} more problem(s))" if len(lines) > 1 else ""
+    return f"config error: {lines[0]}{more}"
+
+
+def validate(data: dict) -> Config:
+    try:
+        return Config.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(_format_validation(exc)) from None
+
+
+def load_config(path: str | Path, sets: list[str] | None = None) -> Config:
+    data = load_raw(path)
+    for s in sets or []:
+        data = apply_set(data, s)
+    if "name" not in data:
+        data["name"] = Path(path).stem
+    return validate(data)
+
+
+def to_yaml(cfg: Config) -> str:
+    return yaml.safe_dump(cfg.model_dump(mode="json"), sort_keys=False)
+
+
+def section(cfg: Config, dotted: str) -> Any:
+    """A config section by dotted path, as plain JSON-able data (used for input hashing)."""
+    node: Any = cfg.model_dump(mode="json")
+    for p in dotted.split("."):
+        node = node[p]
+    return node

@@ -1,0 +1,40 @@
+"""Config schema of the `vehicle`, `contact` and `simulation` sections (PHYSICS §3)."""
+
+from __future__ import annotations
+
+from pydantic import Field
+
+from ..schema_base import Strict
+
+
+class SuspensionCfg(Strict):
+    stiffness_n_per_m: float = Field(30000.0, gt=0, le=1e8)
+    damping_ns_per_m: float = Field(1500.0, ge=0, le=1e7)
+
+
+class VehicleCfg(Strict):
+    speed_kmh: float = Field(30.0, gt=0, le=300)
+    chassis_mass_kg: float = Field(306.0, gt=0, le=20000)
+    gravity_m_s2: float = Field(9.8, gt=0, le=100)
+    suspension: SuspensionCfg = SuspensionCfg()
+    rim_mass_kg: float = Field(12.0, gt=0, le=1000)
+    rim_inertia_kg_m2: float = Field(0.6, gt=0, le=1000)
+
+
+class ContactCfg(Strict):
+    friction: float = Field(1.0, ge=0, le=5)
+    penalty_scale: float = Field(1.0, gt=0, le=1000)
+    damping_ratio: float = Field(0.2, ge=0, le=2)
+
+
+class SimulationCfg(Strict):
+    time_step_safety: float = Field(0.9, gt=0, le=1)
+    target_dt_s: float | None = Field(None, gt=0)
+    hourglass_coefficient: float = Field(0.05, ge=0, le=1)
+    history_interval_s: float = Field(2e-4, gt=0)
+    frame_interval_s: float = Field(0.02, gt=0)
+    checkpoint_interval_s: float = Field(120.0, gt=0)
+    threads: int = Field(0, ge=0, le=256)
+    inflation_time_s: float = Field(0.02, gt=0)
+    settle_time_s: float = Field(0.03, ge=0)
+    energy_error_limit: float = Field(0.05, gt=0, le=10)

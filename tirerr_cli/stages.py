@@ -1,0 +1,107 @@
+"""The pipeline's stages and the machinery they share: run folder, input hashing, skipping.
+
+A stage is a module with `run(ctx: StageContext) -> None` that writes `ctx.artefact_path`
+through `ctx.open_artefact()`, and optionally `data_files(cfg) -> list[Path]` naming the
+data files it reads (their content enters the inputs hash).
+"""
+
+from __future__ import annotations
+
+import importlib
+import logging
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from . import artefacts
+from .config import Config, section, to_yaml
+
+log = logging.getLogger("tirerr")
+
+
+@dataclass(frozen=True)
+class Stage:
+    name: str  # command name, e.g. "gen-road"
+    artefact: str  # file written in the run folder
+    sections: tuple[str, ...]  # config sections (dotted) the stage reads
+    upstream: tuple[str, ...]  # artefacts of earlier stages it reads
+    module: str  # implementing module (relative to the package)
+
+
+STAGES: tuple[Stage, ...] = (
+    Stage("fit-materials", "materials.h5", ("materials",), (), ".materials.stage"),
+    Stage("build-mesh", "mesh.h5", ("tyre.size", "tyre.rim_width_in", "tyre.mesh"), ("materials.h5",), ".mesh.stage"),
+    Stage("gen-road", "road.h5", ("road", "vehicle.speed_kmh", "tyre.size"), (), ".road.stage"),
+    Stage(
+        "simulate",
+        "sim.h5",
+        ("tyre.inflation_kpa", "vehicle", "contact", "simulation"),
+        ("materials.h5", "mesh.h5", "road.h5"),
+        ".sim.stage",
+    ),
+    Stage("postprocess", "results.h5", ("vehicle",), ("sim.h5", "road.h5", "mesh.h5"), ".post.stage"),
+)
+BY_NAME = {s.name: s for s in STAGES}
+
+
+@dataclass
+class StageContext:
+    cfg: Config
+    run_dir: Path
+    stage: Stage
+    inputs_sha256: str
+    force: bool = False
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def artefact_path(self) -> Path:
+        return self.run_dir / self.stage.artefact
+
+    def path(self, name: str) -> Path:
+        return self.run_dir / name
+
+    def open_artefact(self, path: Path | None = None):
+        return artefacts.open_artefact(
+            path or self.artefact_path, self.stage.name, self.inputs_sha256, to_yaml(self.cfg)
+        )
+
+
+def stage_module(stage: Stage):
+    return importlib.import_module(stage.module, __package__)
+
+
+def run_dir_for(cfg: Config, out: str | Path | None) -> Path:
+    return Path(out) if out else Path(cfg.output_dir) / cfg.name
+
+
+def compute_inputs_hash(cfg: Config, stage: Stage, run_dir: Path) -> str:
+    mod = stage_module(stage)
+    files = list(mod.data_files(cfg)) if hasattr(mod, "data_files") else []
+    secs = {s: section(cfg, s) for s in stage.sections}
+    return artefacts.inputs_sha256(secs, files, [run_dir / u for u in stage.upstream])
+
+
+def check_upstream(stage: Stage, run_dir: Path) -> None:
+    from .config import ConfigError
+
+    for u in stage.upstream:
+        if not (run_dir / u).is_file():
+            producer = next(s.name for s in STAGES if s.artefact == u)
+            raise ConfigError(
+                f"{stage.name} needs {run_dir / u}: run `tirerr {producer}` first (or `tirerr run`)"
+            )
+
+
+def execute(stage: Stage, cfg: Config, run_dir: Path, force: bool = False, skip_unchanged: bool = False, **extra) -> bool:
+    """Run one stage; returns False when skipped because its inputs are unchanged."""
+    check_upstream(stage, run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    h = compute_inputs_hash(cfg, stage, run_dir)
+    target = run_dir / stage.artefact
+    if skip_unchanged and not force and artefacts.stored_inputs_sha256(target) == h:
+        log.info("%s: inputs unchanged, skipped (%s)", stage.name, target)
+        return False
+    ctx = StageContext(cfg=cfg, run_dir=run_dir, stage=stage, inputs_sha256=h, force=force, extra=extra)
+    stage_module(stage).run(ctx)
+    log.info("%s: wrote %s", stage.name, target)
+    return True
