@@ -1,0 +1,74 @@
+"""Rolling-resistance metrics against hand calculations (PHYSICS §5)."""
+
+import numpy as np
+import pytest
+
+from tirerr_cli.post import metrics
+
+
+def test_constant_force_energy_is_force_times_distance():
+    x = np.linspace(0, 10, 1001)
+    e = metrics.energy_abs_fx(x, np.full_like(x, -250.0))
+    assert e[-1] == pytest.approx(2500.0, rel=1e-12)
+    assert metrics.rr_over(x, e, 2.0, 7.0) == pytest.approx(250.0, rel=1e-12)
+
+
+def test_sinusoidal_force_abs_and_signed_metrics():
+    # Fx = A sin(2πx/λ) over whole periods: mean |Fx| = 2A/π, mean Fx = 0 (P 3 vs signed mean)
+    A, lam = 100.0, 0.5
+    x = np.linspace(0, 10 * lam, 200001)
+    fx = A * np.sin(2 * np.pi * x / lam)
+    e = metrics.energy_abs_fx(x, fx)
+    w = metrics.work_signed_fx(x, fx)
+    L = x[-1]
+    assert e[-1] / L == pytest.approx(2 * A / np.pi, rel=1e-6)
+    assert abs(w[-1] / L) < 1e-6 * A
+
+
+def test_revolutions_from_rim_angle():
+    R = 0.35
+    x = np.linspace(0, 10, 5001)
+    ang = x / R
+    b = metrics.revolution_bounds(x, ang, 1.0, 3)
+    for k, (lo, hi) in enumerate(b):
+        assert lo == pytest.approx(1.0 + 2 * np.pi * R * k, abs=1e-9)
+        assert hi - lo == pytest.approx(2 * np.pi * R, abs=1e-9)
+    with pytest.raises(ValueError, match="revolutions"):
+        metrics.revolution_bounds(x, ang, 1.0, 5)
+
+
+def test_effective_rr_is_mean_of_three_revolutions():
+    R = 0.35
+    x = np.linspace(0, 8, 80001)
+    c = 2 * np.pi * R
+    # a different constant resistance in each revolution after x0 = 1
+    fx = np.where(x < 1 + c, 30.0, np.where(x < 1 + 2 * c, 40.0, 50.0))
+    out = metrics.effective_rr(x, fx, x / R, 1.0, 3)
+    assert out["rr_per_revolution_n"] == pytest.approx([30, 40, 50], rel=2e-3)
+    assert out["rr_effective_n"] == pytest.approx(40.0, rel=2e-3)
+
+
+def test_wong_fr_values_quoted_in_physics():
+    assert metrics.wong_fr(30) == pytest.approx(0.013636)
+    assert round(metrics.wong_fr(90), 4) == 0.0139
+
+
+def test_settle_length_of_a_damped_oscillation():
+    # d = A e^{-x/l} cos(2πx/λ): the last exceedance of 5 % lies where the envelope hits 5 %,
+    # at most half a period earlier.
+    A, ell, lam = 0.01, 1.5, 0.8
+    x = np.linspace(0, 20, 200001)
+    d = A * np.exp(-x / ell) * np.cos(2 * np.pi * x / lam)
+    xs = metrics.settle_length(x, d, A, 0.05)
+    x_env = -ell * np.log(0.05)
+    assert x_env - lam / 2 <= xs <= x_env
+    cr = metrics.equilibrium_crossings(x, d)
+    assert cr[:3] == pytest.approx([lam / 4, 3 * lam / 4, 5 * lam / 4], abs=1e-4)
+
+
+def test_steady_length_of_a_running_mean():
+    x = np.linspace(0.01, 20, 2000)
+    rr = 50 * (1 - np.exp(-x / 2.0))
+    s = metrics.steady_length(x, rr, 0.0, 0.05)
+    # |rr - rr_final| <= 5 % of rr_final where exp(-x/2) <= 0.05 (plus exp(-10) of final)
+    assert s == pytest.approx(-2 * np.log(0.05 * (1 - np.exp(-10)) + np.exp(-10)), abs=0.02)

@@ -1,0 +1,143 @@
+"""Rolling-resistance metrics from spindle histories (PHYSICS §5; P 3, 4, 21, 22, 23).
+
+Plain functions on 1-D arrays so each can be checked against a hand calculation.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def energy_abs_fx(x_m: np.ndarray, fx_n: np.ndarray) -> np.ndarray:
+    """Cumulative energy of the longitudinal force, E_d(x) = Σ |Fx(i)| |ΔUx(i)| (P 3).
+
+    Both signs of Fx disturb free rolling and count as loss. The sum uses the trapezoid of
+    |Fx| over each interval (second-order in the sample interval, the rectangle of P 3 is
+    first-order); returns an array of the same length as x, starting at 0.
+    """
+    x = np.asarray(x_m, float)
+    f = np.abs(np.asarray(fx_n, float))
+    inc = 0.5 * (f[1:] + f[:-1]) * np.abs(np.diff(x))
+    return np.concatenate(([0.0], np.cumsum(inc)))
+
+
+def work_signed_fx(x_m: np.ndarray, fx_n: np.ndarray) -> np.ndarray:
+    """Cumulative work done by the rig to keep v: W(x) = ∫ Fx dx (Fx positive resisting)."""
+    x = np.asarray(x_m, float)
+    f = np.asarray(fx_n, float)
+    inc = 0.5 * (f[1:] + f[:-1]) * np.diff(x)
+    return np.concatenate(([0.0], np.cumsum(inc)))
+
+
+def rr_over(x_m: np.ndarray, cum_energy_j: np.ndarray, x0: float, x1: float) -> float:
+    """RR = E_d / L between two travel positions (P 4, P 21), interpolating the cumulative energy."""
+    if not x1 > x0:
+        raise ValueError(f"empty interval [{x0}, {x1}]")
+    e0, e1 = np.interp([x0, x1], x_m, cum_energy_j)
+    return float((e1 - e0) / (x1 - x0))
+
+
+def rr_running(x_m: np.ndarray, cum_energy_j: np.ndarray, x0: float) -> tuple[np.ndarray, np.ndarray]:
+    """RR(x) = E_d(x0..x) / (x - x0) for x > x0 (P Fig. 14/15)."""
+    x = np.asarray(x_m, float)
+    sel = x > x0 + 1e-9
+    e0 = np.interp(x0, x, cum_energy_j)
+    return x[sel], (cum_energy_j[sel] - e0) / (x[sel] - x0)
+
+
+def revolution_bounds(
+    x_m: np.ndarray, rim_angle_rad: np.ndarray, x_start: float, n_rev: int = 3
+) -> list[tuple[float, float]]:
+    """Travel intervals of n whole rim revolutions from x_start, found from the rim's rotation
+    angle (P Fig. 16), not from an assumed rolling radius."""
+    x = np.asarray(x_m, float)
+    a = np.asarray(rim_angle_rad, float)
+    if np.any(np.diff(x) < 0):
+        raise ValueError("travel x must be non-decreasing")
+    a0 = float(np.interp(x_start, x, a))
+    # Angle grows with travel when rolling forward; invert a(x) where it is monotonic.
+    sign = 1.0 if a[-1] >= a[0] else -1.0
+    rel = sign * (a - a0)
+    mono = np.maximum.accumulate(rel)
+    bounds = []
+    lo = x_start
+    for k in range(1, n_rev + 1):
+        target = 2.0 * np.pi * k
+        if mono[-1] < target:
+            raise ValueError(
+                f"the run ends after {mono[-1] / (2 * np.pi):.2f} revolutions past x={x_start:.3f} m; "
+                f"{n_rev} are needed"
+            )
+        i = int(np.searchsorted(mono, target))
+        # linear interpolation between samples i-1 and i
+        r0, r1 = mono[i - 1], mono[i]
+        t = 0.0 if r1 == r0 else (target - r0) / (r1 - r0)
+        hi = float(x[i - 1] + t * (x[i] - x[i - 1]))
+        bounds.append((lo, hi))
+        lo = hi
+    return bounds
+
+
+def effective_rr(x_m, fx_n, rim_angle_rad, x_start: float, n_rev: int = 3) -> dict:
+    """RR_e = (RR_1 + RR_2 + RR_3)/3 over three revolutions (P 22), with the signed metric beside it."""
+    e = energy_abs_fx(x_m, fx_n)
+    w = work_signed_fx(x_m, fx_n)
+    b = revolution_bounds(x_m, rim_angle_rad, x_start, n_rev)
+    per_rev = [rr_over(x_m, e, lo, hi) for lo, hi in b]
+    signed = [rr_over(x_m, w, lo, hi) for lo, hi in b]
+    return {
+        "rr_per_revolution_n": per_rev,
+        "rr_effective_n": float(np.mean(per_rev)),
+        "rr_signed_per_revolution_n": signed,
+        "rr_signed_mean_n": rr_over(x_m, w, b[0][0], b[-1][1]),
+        "revolution_bounds_m": b,
+        "calc_length_m": b[-1][1] - b[0][0],
+    }
+
+
+def wong_fr(speed_kmh: float) -> float:
+    """Wong's flat hard-surface coefficient for radial-ply car tyres (P 23): 0.0136 + 0.40e-7 V²."""
+    return 0.0136 + 0.40e-7 * speed_kmh**2
+
+
+def equilibrium_crossings(x_m: np.ndarray, deviation: np.ndarray) -> np.ndarray:
+    """Travel positions where a signal crosses zero (linear interpolation)."""
+    d = np.asarray(deviation, float)
+    s = np.sign(d)
+    idx = np.nonzero(s[:-1] * s[1:] < 0)[0]
+    t = d[idx] / (d[idx] - d[idx + 1])
+    return x_m[idx] + t * (x_m[idx + 1] - x_m[idx])
+
+
+def settle_length(
+    x_m: np.ndarray, deviation_m: np.ndarray, preload_m: float, band: float = 0.05, x_end: float | None = None
+) -> float:
+    """Flat length: travel after which the chassis stays within `band` × mg/k of equilibrium
+    (PHYSICS §5; the paper's point D, P Fig. 12). `deviation_m` is the chassis displacement
+    from its static equilibrium; only samples up to `x_end` (end of the flat section) count."""
+    x = np.asarray(x_m, float)
+    d = np.abs(np.asarray(deviation_m, float))
+    sel = x <= (x_end if x_end is not None else x[-1])
+    x, d = x[sel], d[sel]
+    lim = band * abs(preload_m)
+    outside = np.nonzero(d > lim)[0]
+    if outside.size == 0:
+        return float(x[0])
+    last = outside[-1]
+    if last == len(x) - 1:
+        return float("nan")  # never settled within the flat section
+    return float(x[last + 1])
+
+
+def steady_length(x_run: np.ndarray, rr_run: np.ndarray, x0: float, tol: float = 0.05) -> float:
+    """Transition length: distance from x0 after which the running RR(x) stays within ±tol of
+    its final value (P Fig. 14). NaN when it never does."""
+    if len(rr_run) == 0:
+        return float("nan")
+    final = rr_run[-1]
+    bad = np.nonzero(np.abs(rr_run - final) > tol * abs(final))[0]
+    if bad.size == 0:
+        return float(x_run[0] - x0)
+    if bad[-1] == len(rr_run) - 1:
+        return float("nan")
+    return float(x_run[bad[-1] + 1] - x0)

@@ -1,0 +1,107 @@
+"""Report sections of postprocess: settling (P Fig. 12), RR along the road (P Figs 14-15),
+rim rotation (P Fig. 16), spindle forces and the energy audit."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from . import metrics
+from .stage import DISSIPATIONS, read_history
+
+
+def section(cfg, run_dir: Path, fig_dir: Path):
+    res_path = Path(run_dir) / "results.json"
+    sim_path = Path(run_dir) / "sim.h5"
+    if not (res_path.is_file() and sim_path.is_file()):
+        return None
+    import matplotlib.pyplot as plt
+
+    from ..report.html import Section, save_figure, table
+
+    res = json.loads(res_path.read_text())
+    h = read_history(sim_path)
+    x = h["x_m"] - h["x_m"][0]
+    fz_n = res["fz_n"]
+    k = cfg.vehicle.suspension.stiffness_n_per_m
+    figs = []
+
+    # Fig. 12: chassis settling on the flat length
+    fig, ax = plt.subplots(figsize=(8, 3.6))
+    dev_mm = (h["spindle_fz_n"] - fz_n) / k * 1e3
+    ax.plot(x, dev_mm, lw=1, label="chassis deviation from static equilibrium")
+    band = 0.05 * fz_n / k * 1e3
+    ax.axhspan(-band, band, color="g", alpha=0.15, label="±5 % of mg/k")
+    if np.isfinite(res["flat_length_m"]):
+        ax.axvline(res["flat_length_m"], color="k", ls="--", label=f"settled (point D) {res['flat_length_m']:.2f} m")
+    ax.axvline(res["flat_length_configured_m"], color="0.5", ls=":", label="end of flat section")
+    ax.set_xlabel("travel x (m)")
+    ax.set_ylabel("deviation (mm)")
+    ax.set_xlim(0, res["calc_start_m"])
+    ax.legend(fontsize=8)
+    figs.append((save_figure(fig, fig_dir / "post_settling.png"), "Chassis settling on the flat length (P Fig. 12)."))
+
+    # Figs 14-15: RR along the road
+    e = metrics.energy_abs_fx(x, h["spindle_fx_n"])
+    xr, rr = metrics.rr_running(x, e, res["flat_length_configured_m"])
+    w = metrics.work_signed_fx(x, h["spindle_fx_n"])
+    xs, rs = metrics.rr_running(x, w, res["flat_length_configured_m"])
+    fig, axs = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    axs[0].plot(x, h["spindle_fx_n"], lw=0.6, label="spindle Fx")
+    axs[0].plot(x, h["spindle_fz_n"] - fz_n, lw=0.6, label="spindle Fz − mg")
+    axs[0].set_ylabel("force (N)")
+    axs[0].legend(fontsize=8)
+    axs[1].plot(xr, rr, label="RR(x) = Σ|Fx||Δx| / L (P 3-4)")
+    axs[1].plot(xs, rs, label="signed mean Fx (work to keep v)")
+    for lo, hi in res["revolution_bounds_m"]:
+        axs[1].axvspan(lo, hi, alpha=0.08, color="k")
+    axs[1].axhline(res["rr_effective_n"], color="r", ls="--", label=f"RR_e = {res['rr_effective_n']:.1f} N")
+    axs[1].set_xlabel("travel x (m)")
+    axs[1].set_ylabel("rolling resistance (N)")
+    axs[1].legend(fontsize=8)
+    figs.append((save_figure(fig, fig_dir / "post_rr.png"), "Spindle forces and rolling resistance along the road; shaded: the three calculation revolutions (P Figs 14-15)."))
+
+    # Fig. 16: rim rotation
+    fig, ax = plt.subplots(figsize=(8, 3.4))
+    ax.plot(x, h["rim_angle_rad"] / (2 * np.pi), lw=1)
+    for lo, hi in res["revolution_bounds_m"]:
+        ax.axvline(hi, color="r", lw=0.8, ls="--")
+    ax.axvline(res["calc_start_m"], color="k", lw=0.8)
+    ax.set_xlabel("travel x (m)")
+    ax.set_ylabel("rim rotation (revolutions)")
+    figs.append((save_figure(fig, fig_dir / "post_rim_rotation.png"), "Rim rotation; the calculation revolutions start at the black line (P Fig. 16)."))
+
+    rows = [
+        ["RR per revolution (N)", ", ".join(f"{r:.2f}" for r in res["rr_per_revolution_n"])],
+        ["effective RR, RR_e (N) (P 22)", f"{res['rr_effective_n']:.2f}"],
+        ["CRR = RR_e / Fz", f"{res['crr_effective']:.5f}"],
+        ["signed mean Fx (N)", f"{res['rr_signed_mean_n']:.2f}"],
+        ["CRR from signed mean", f"{res['crr_signed']:.5f}"],
+        ["Wong flat-road f_r (P 23)", f"{res['wong_fr']:.5f}"],
+        ["flat length measured / configured (m)", f"{res['flat_length_m']:.2f} / {res['flat_length_configured_m']:.2f}"],
+        ["transition length measured / configured (m)", f"{res['transition_length_m']:.2f} / {res['transition_length_configured_m']:.2f}"],
+        ["calculation length (m)", f"{res['calc_length_m']:.3f}"],
+    ]
+    body = table(["quantity", "value"], rows)
+    ep = res["energy_per_m_j"]
+    arows = [[DISSIPATIONS[k], ep[k]] for k in DISSIPATIONS if k in ep]
+    arows += [
+        ["change in stored energy", ep["stored_change"]],
+        ["minus work of gravity and pressure", -ep["other_external_work"]],
+        ["sum (should equal the signed mean Fx)", ep["balance_rhs"]],
+        ["signed mean Fx (work of the rig)", res["rr_signed_mean_n"]],
+        ["paper's metric Σ|Fx||Δx|/L", res["rr_effective_n"]],
+    ]
+    body += "<h3>Energy audit per metre over the calculation revolutions (J/m = N)</h3>"
+    body += table(["term", "J/m"], arows, fmt="{:.3f}")
+    err = res["energy_audit_relative_error"]
+    closer = "signed mean Fx" if abs(ep["balance_rhs"] - res["rr_signed_mean_n"]) <= abs(ep["balance_rhs"] - res["rr_effective_n"]) else "paper's |Fx| metric"
+    body += (
+        f"<p>Energy audit mismatch against the signed metric: {100 * err:.2f} %. The energy that the "
+        f"tyre actually dissipates per metre ({ep['balance_rhs']:.2f} J/m) is closer to the <b>{closer}</b>. "
+        "The paper's Σ|Fx||Δx| also counts, as loss, work that the road gives back to the wheel "
+        "when Fx changes sign, so on a rough road it exceeds the dissipated energy.</p>"
+    )
+    return Section("Rolling resistance", body, figs)

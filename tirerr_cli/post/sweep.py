@@ -1,0 +1,178 @@
+"""`tirerr sweep`: one ordinary run folder per grid point, then summary.csv and a sweep report
+(CONTRACT: Sweep file).
+
+Each point runs `tirerr run` in its own process (so one failing point cannot take the
+others down, and numba threads can be split between workers); a finished point is skipped
+by `run`'s own input hashing. With `--scheduler tcp://HOST:PORT` the same points go to a
+Dask distributed cluster (optional extra `distributed`).
+"""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import json
+import logging
+import os
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+from pydantic import Field, ValidationError
+
+from ..artefacts import write_text
+from ..config import ConfigError, load_config
+from ..schema_base import Strict
+
+log = logging.getLogger("tirerr")
+
+RESULT_KEYS = ("rr_effective_n", "crr_effective", "rr_signed_mean_n", "flat_length_m", "transition_length_m")
+
+
+class SweepCfg(Strict):
+    name: str = Field(pattern=r"^[A-Za-z0-9_.\-]+$")
+    base: str
+    grid: dict[str, list[Any]]
+    workers: int = Field(1, ge=1, le=256)
+    output_dir: str | None = None
+
+
+def load_sweep(path: Path) -> tuple[SweepCfg, Path]:
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"sweep file not found: {path}")
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not valid YAML ({exc})") from None
+    try:
+        sw = SweepCfg.model_validate(data)
+    except ValidationError as exc:
+        e = exc.errors()[0]
+        loc = ".".join(str(p) for p in e["loc"])
+        raise ConfigError(f"sweep error: {loc}: {e['msg']}") from None
+    base = (path.parent / sw.base).resolve()
+    if not base.is_file():
+        raise ConfigError(f"sweep error: base: config not found: {base}")
+    for k, vals in sw.grid.items():
+        if not vals:
+            raise ConfigError(f"sweep error: grid.{k}: needs at least one value")
+    return sw, base
+
+
+def point_id(assign: dict[str, Any]) -> str:
+    parts = []
+    for k, v in assign.items():
+        parts.append(f"{k.split('.')[-1]}-{v}")
+    return "_".join(parts).replace("/", "-")
+
+
+def grid_points(sw: SweepCfg) -> list[dict[str, Any]]:
+    keys = list(sw.grid)
+    return [dict(zip(keys, combo)) for combo in itertools.product(*(sw.grid[k] for k in keys))]
+
+
+def _set_args(assign: dict[str, Any]) -> list[str]:
+    out = []
+    for k, v in assign.items():
+        out += ["--set", f"{k}={json.dumps(v)}"]
+    return out
+
+
+def run_point(base: str, assign: dict, sets: list[str], out_dir: str, threads: int, force: bool) -> dict:
+    """Run one grid point in a child process; returns its summary row (never raises)."""
+    env = dict(os.environ, NUMBA_NUM_THREADS=str(max(1, threads)))
+    cmd = [sys.executable, "-m", "tirerr_cli", "run", base, "--out", out_dir]
+    cmd += _set_args(assign) + [a for s in sets for a in ("--set", s)]
+    cmd += ["--set", f"name={Path(out_dir).name}"]
+    if force:
+        cmd.append("--force")
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    row: dict[str, Any] = dict(assign)
+    res_path = Path(out_dir) / "results.json"
+    if proc.returncode == 0 and res_path.is_file():
+        res = json.loads(res_path.read_text())
+        row.update({k: res.get(k) for k in RESULT_KEYS})
+        row["status"] = "ok"
+    else:
+        tail = (proc.stderr or proc.stdout or "").strip().splitlines()
+        why = tail[-1] if tail else f"exit {proc.returncode}"
+        row.update({k: None for k in RESULT_KEYS})
+        row["status"] = f"failed: {why}"[:300]
+    row["wall_s"] = round(wall, 2)
+    return row
+
+
+def run_sweep(path: Path, sets: list[str], out: Path | None, force: bool, scheduler: str | None) -> Path:
+    sw, base = load_sweep(path)
+    base_cfg = load_config(base, sets)  # validates the base once, before launching anything
+    root = Path(out) if out else Path(sw.output_dir or base_cfg.output_dir) / sw.name
+    root.mkdir(parents=True, exist_ok=True)
+    points = grid_points(sw)
+    # validate every grid point up front: a bad grid value is a user error (exit 2)
+    for a in points:
+        load_config(base, sets + [f"{k}={json.dumps(v)}" for k, v in a.items()])
+    threads = max(1, (os.cpu_count() or 1) // sw.workers)
+    jobs = [(str(base), a, sets, str(root / point_id(a)), threads, force) for a in points]
+    log.info("sweep %s: %d points, %d workers, %d numba threads each", sw.name, len(points), sw.workers, threads)
+    if scheduler:
+        try:
+            from dask.distributed import Client
+        except ImportError:
+            raise ConfigError("--scheduler needs the optional extra: pip install 'tirerr[distributed]'") from None
+        with Client(scheduler) as client:
+            futs = [client.submit(run_point, *j, pure=False) for j in jobs]
+            rows = client.gather(futs)
+    else:
+        with ThreadPoolExecutor(max_workers=sw.workers) as ex:
+            rows = list(ex.map(lambda j: run_point(*j), jobs))
+    for r in rows:
+        log.info("  %s: %s", point_id({k: r[k] for k in sw.grid}), r["status"])
+    summary = write_summary(root, list(sw.grid), rows)
+    try:
+        from .sweep_report import build_sweep_report
+
+        build_sweep_report(root, list(sw.grid), rows)
+    except Exception as exc:  # the summary stands even if a figure fails
+        log.warning("sweep report failed: %s", exc)
+    return summary
+
+
+def write_summary(root: Path, keys: list[str], rows: list[dict]) -> Path:
+    cols = keys + list(RESULT_KEYS) + ["wall_s", "status"]
+    lines = [",".join(cols)]
+    for r in rows:
+        lines.append(",".join("" if r.get(c) is None else str(r.get(c)) for c in cols))
+    path = write_text(root / "summary.csv", "\n".join(lines) + "\n")
+    # mean and 95 % interval over seeds (Student t), per remaining grid condition
+    group_keys = [k for k in keys if k != "road.seed"]
+    groups: dict[tuple, list[dict]] = {}
+    for r in rows:
+        if r["status"] == "ok":
+            groups.setdefault(tuple(r[k] for k in group_keys), []).append(r)
+    from scipy import stats
+
+    agg = [",".join(group_keys + ["n_seeds"] + [f"{m}_{s}" for m in RESULT_KEYS for s in ("mean", "ci95")])]
+    for g, rs in groups.items():
+        vals = []
+        for m in RESULT_KEYS:
+            a = np.array([r[m] for r in rs if r[m] is not None], float)
+            a = a[np.isfinite(a)]
+            mean = float(a.mean()) if a.size else float("nan")
+            ci = float(stats.t.ppf(0.975, a.size - 1) * a.std(ddof=1) / np.sqrt(a.size)) if a.size > 1 else float("nan")
+            vals += [f"{mean:.6g}", f"{ci:.6g}"]
+        agg.append(",".join([str(v) for v in g] + [str(len(rs))] + vals))
+    write_text(root / "summary_by_condition.csv", "\n".join(agg) + "\n")
+    return path
+
+
+def read_summary(path: Path) -> list[dict]:
+    with open(path) as fh:
+        return list(csv.DictReader(fh))

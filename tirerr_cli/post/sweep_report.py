@@ -1,0 +1,85 @@
+"""Sweep report: flat length vs speed (P Fig. 13), effective RR vs speed (P Fig. 17), CRR vs
+speed with Wong's flat-road line (P Fig. 18, P 23) and the Bosch table (P Table 4)."""
+
+from __future__ import annotations
+
+import html
+from pathlib import Path
+
+import numpy as np
+
+from ..artefacts import write_text
+from . import metrics
+
+BOSCH_CAR = [
+    ("large sett", "0.015"),
+    ("small sett", "0.015"),
+    ("concrete, asphalt", "0.013"),
+    ("rolled gravel", "0.02"),
+    ("tarmacadam", "0.025"),
+    ("unpaved road", "0.05"),
+    ("field", "0.1-0.35"),
+    ("truck tyres on concrete/asphalt", "0.006-0.01"),
+]
+
+
+def _series(rows, keys, metric):
+    """{condition(without speed, seed): (speeds, mean, min, max)} over seeds."""
+    speed_key = "vehicle.speed_kmh"
+    cond_keys = [k for k in keys if k not in (speed_key, "road.seed")]
+    out: dict[tuple, dict[float, list[float]]] = {}
+    for r in rows:
+        if r.get("status") != "ok" or r.get(metric) is None or speed_key not in r:
+            continue
+        c = tuple(r[k] for k in cond_keys)
+        out.setdefault(c, {}).setdefault(float(r[speed_key]), []).append(float(r[metric]))
+    res = {}
+    for c, d in out.items():
+        sp = np.array(sorted(d))
+        vals = [np.array(d[s]) for s in sp]
+        res[c] = (sp, np.array([v.mean() for v in vals]), np.array([v.min() for v in vals]), np.array([v.max() for v in vals]))
+    return cond_keys, res
+
+
+def build_sweep_report(root: Path, keys: list[str], rows: list[dict]) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..report.html import CSS, save_figure, table
+
+    rep = Path(root) / "report"
+    rep.mkdir(parents=True, exist_ok=True)
+    figs = []
+    for metric, ylabel, fname, cap in (
+        ("flat_length_m", "flat length (m)", "sweep_flat_length.png", "Flat length vs speed (P Fig. 13)"),
+        ("rr_effective_n", "effective RR (N)", "sweep_rr.png", "Effective rolling resistance vs speed (P Fig. 17)"),
+        ("crr_effective", "CRR", "sweep_crr.png", "CRR vs speed, with Wong's flat-road f_r (P Fig. 18, P 23)"),
+    ):
+        cond_keys, ser = _series(rows, keys, metric)
+        if not ser:
+            continue
+        fig, ax = plt.subplots(figsize=(7, 4))
+        for c, (sp, mean, lo, hi) in ser.items():
+            lab = ", ".join(str(v) for v in c) or metric
+            ax.errorbar(sp, mean, yerr=[mean - lo, hi - mean], marker="o", capsize=3, label=lab)
+        if metric == "crr_effective":
+            v = np.linspace(20, 100, 50)
+            ax.plot(v, [metrics.wong_fr(s) for s in v], "k--", label="Wong flat road (P 23)")
+            ax.set_yscale("log")
+        ax.set_xlabel("speed (km/h)")
+        ax.set_ylabel(ylabel)
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+        figs.append((save_figure(fig, rep / fname), cap + "; bars: spread over seeds."))
+    cols = keys + ["rr_effective_n", "crr_effective", "rr_signed_mean_n", "flat_length_m", "wall_s", "status"]
+    body = table(cols, [[r.get(c, "") if r.get(c) is not None else "" for c in cols] for r in rows])
+    body += "<h2>Bosch handbook rolling-resistance coefficients (P Table 4), car tyres</h2>"
+    body += table(["surface", "coefficient"], BOSCH_CAR)
+    parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>tirerr sweep {html.escape(root.name)}</title><style>{CSS}</style></head><body>",
+             f"<h1>tirerr sweep: {html.escape(root.name)}</h1>", body]
+    for png, cap in figs:
+        parts.append(f"<figure><img src='{png}' alt='{html.escape(cap)}'><figcaption>{html.escape(cap)}</figcaption></figure>")
+    parts.append("</body></html>")
+    return write_text(rep / "index.html", "\n".join(parts))
