@@ -11,6 +11,7 @@ from typing import List, Optional
 import typer
 from rich.console import Console
 from rich.logging import RichHandler
+from rich.markup import escape
 
 from .config import Config, ConfigError, load_config
 from .stages import BY_NAME, STAGES, execute, run_dir_for
@@ -41,7 +42,7 @@ def _setup_logging(verbose: bool) -> None:
 
 def fail_input(msg: str) -> None:
     """Bad input: one line, exit status 2 (CONTRACT)."""
-    console.print(f"[bold red]error:[/] {msg}", highlight=False, markup=True, soft_wrap=True)
+    console.print(f"[bold red]error:[/] {escape(msg)}", highlight=False, markup=True, soft_wrap=True)
     raise typer.Exit(2)
 
 

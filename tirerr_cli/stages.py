@@ -31,7 +31,13 @@ class Stage:
 STAGES: tuple[Stage, ...] = (
     Stage("fit-materials", "materials.h5", ("materials",), (), ".materials.stage"),
     Stage("build-mesh", "mesh.h5", ("tyre.size", "tyre.rim_width_in", "tyre.mesh"), ("materials.h5",), ".mesh.stage"),
-    Stage("gen-road", "road.h5", ("road", "vehicle.speed_kmh", "tyre.size"), (), ".road.stage"),
+    Stage(
+        "gen-road",
+        "road.h5",
+        ("road", "vehicle.speed_kmh", "vehicle.chassis_mass_kg", "vehicle.suspension.stiffness_n_per_m", "tyre.size"),
+        (),
+        ".road.stage",
+    ),
     Stage(
         "simulate",
         "sim.h5",

@@ -1,10 +1,39 @@
-"""Config schema of the `road` section (CONTRACT: Config; PHYSICS §4)."""
+"""Config schema of the `road` section (CONTRACT: Config; PHYSICS §4).
+
+Road sections (P Fig. 11), measured along x from the start of the road (x = 0):
+
+    [0, flat)                      flat length: z = 0, the chassis settles on its suspension
+    [flat, flat + transition)      transition: roughness fades in (raised cosine over the
+                                   first `fade_in_fraction` of it), then rolls at full amplitude
+    [calc_start, calc_start + L)   calculation length L = calc_revolutions · π · D
+    [.., .. + run_out_m)           run-out: the road continues so the contact patch at the
+                                   end of the calculation length is still on it
+
+Automatic lengths (until the simulate stage measures them, PHYSICS §5):
+
+* ``flat_length_m: auto`` = v · 2 T_n, with T_n = 2π √(m / k) the period of the quarter car's
+  body mode (m = ``vehicle.chassis_mass_kg``, k = ``vehicle.suspension.stiffness_n_per_m``).
+  The paper takes the chassis as settled at its point D, the 4th crossing of the equilibrium
+  axis (P Fig. 12); released from rest that comes after 7/4 of a damped period, and with the
+  default suspension (ζ ≈ 0.25) the envelope has decayed below 5 % of the preload after
+  ≈ 1.9 T_n. Four half periods (2 T_n) cover both, and the length grows linearly with speed,
+  as the paper's does (P Fig. 13). The tyre's own vertical stiffness (in series with k, so
+  the real mode is a little slower) is not known before the mesh exists; it adds a few %.
+* ``transition_length_m: auto`` = ``transition_revolutions`` · π · D (default 2): the
+  roughness fades in over the first half; every tread point then rolls once through the
+  contact on the full-amplitude road before the calculation starts, so the viscoelastic
+  state has built up (P Fig. 14).
+
+D is the unloaded outer diameter from ``tyre.size`` (W/AR R rim: D = rim·25.4 mm + 2·W·AR/100,
+235/60R18 → 739.2 mm). The stage reads the config sections listed in
+:data:`tirerr_cli.road.stage.CONFIG_SECTIONS`.
+"""
 
 from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from ..schema_base import Strict
 
@@ -17,6 +46,7 @@ WONG_SURFACES = (
     "plowed_field",
 )
 ISO_CLASSES = tuple(f"iso8608_{c}" for c in "ABCDEFGH")
+SURFACES = WONG_SURFACES + ISO_CLASSES
 Surface = Literal[
     "smooth_runway",
     "rough_runway",
@@ -36,41 +66,66 @@ Surface = Literal[
 
 
 class CleatCfg(Strict):
+    """A rectangular cleat (P Figs 4-6) whose two top corners are rounded with
+    `corner_radius_mm`, so the road's outward normal is defined everywhere the tyre touches."""
+
     width_mm: float = Field(25.0, gt=0, le=1000)
     height_mm: float = Field(10.0, gt=0, le=200)
-    corner_radius_mm: float = Field(2.0, ge=0, le=50)
+    corner_radius_mm: float = Field(2.0, gt=0, le=50)
+
+    @model_validator(mode="after")
+    def _corner_fits(self) -> CleatCfg:
+        r_max = min(self.width_mm / 2.0, self.height_mm)
+        if self.corner_radius_mm > r_max:
+            raise ValueError(
+                f"corner_radius_mm={self.corner_radius_mm} does not fit the cleat; allowed "
+                f"0 < corner_radius_mm <= min(width_mm/2, height_mm) = {r_max:g}"
+            )
+        return self
 
 
 class RoadCfg(Strict):
     profile: Literal["psd", "cleat", "flat", "file"] = "psd"
     surface: Surface = "smooth_runway"
     seed: int = Field(1, ge=0)
-    band_cycles_per_m: tuple[float, float] = (0.09, 4.5)
+    # spacing_mm comes before band_cycles_per_m: the band's Nyquist check reads it.
     spacing_mm: float = Field(5.0, gt=0, le=1000)
+    band_cycles_per_m: tuple[float, float] = (0.09, 4.5)
     cleat: CleatCfg = CleatCfg()
-    file: str | None = None
+    file: str | None = Field(None, validate_default=True)
     flat_length_m: Literal["auto"] | float = "auto"
     transition_length_m: Literal["auto"] | float = "auto"
+    transition_revolutions: float = Field(2.0, gt=0, le=100)
+    fade_in_fraction: float = Field(0.5, gt=0, le=1)
     calc_revolutions: float = Field(3, gt=0, le=100)
     run_out_m: float = Field(1.0, ge=0, le=100)
 
-    @model_validator(mode="after")
-    def _check(self) -> "RoadCfg":
-        lo, hi = self.band_cycles_per_m
+    @field_validator("band_cycles_per_m")
+    @classmethod
+    def _band(cls, v: tuple[float, float], info: ValidationInfo) -> tuple[float, float]:
+        lo, hi = v
         if not (lo > 0 and hi > lo):
-            raise ValueError(
-                f"band_cycles_per_m must be [lo, hi] with 0 < lo < hi, got [{lo}, {hi}]"
-            )
-        nyquist = 1.0 / (2.0 * self.spacing_mm * 1e-3)
-        if hi > nyquist:
-            raise ValueError(
-                f"band_cycles_per_m upper limit {hi} is above the Nyquist frequency "
-                f"{nyquist:g} cycles/m of spacing_mm={self.spacing_mm}; lower it or refine spacing_mm"
-            )
-        for key in ("flat_length_m", "transition_length_m"):
-            v = getattr(self, key)
-            if v != "auto" and v < 0:
-                raise ValueError(f"{key} must be 'auto' or a length >= 0, got {v}")
-        if self.profile == "file" and not self.file:
-            raise ValueError("profile 'file' needs road.file (a CSV with header x_m,z_m)")
-        return self
+            raise ValueError("must be two frequencies lo, hi with 0 < lo < hi, in cycles/m")
+        spacing_mm = info.data.get("spacing_mm")
+        if spacing_mm is not None:
+            nyquist = 1.0 / (2.0 * spacing_mm * 1e-3)
+            if hi > nyquist:
+                raise ValueError(
+                    f"upper limit {hi} cycles/m is above the Nyquist frequency {nyquist:g} "
+                    f"cycles/m of spacing_mm={spacing_mm}; lower it or refine spacing_mm"
+                )
+        return v
+
+    @field_validator("flat_length_m", "transition_length_m")
+    @classmethod
+    def _length(cls, v, info: ValidationInfo):
+        if v != "auto" and not (v >= 0 and v < 1e5):
+            raise ValueError("must be 'auto' or a length >= 0 m (and below 1e5 m)")
+        return v
+
+    @field_validator("file")
+    @classmethod
+    def _file(cls, v: str | None, info: ValidationInfo) -> str | None:
+        if info.data.get("profile") == "file" and not v:
+            raise ValueError("profile 'file' needs road.file: a CSV with header x_m,z_m")
+        return v
