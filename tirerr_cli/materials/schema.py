@@ -2,40 +2,80 @@
 
 from __future__ import annotations
 
+import re
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from ..schema_base import Strict
 
+# The solver implements the Yeoh form of PHYSICS §1.1 (Neo-Hooke is Yeoh with C20 = C30 = 0),
+# so only these can be the model a run uses; the others are fitted for comparison (P Fig. 2).
+RunModel = Literal["yeoh", "neo_hooke"]
 HyperModel = Literal["yeoh", "neo_hooke", "mooney_rivlin", "ogden1", "ogden2", "ogden3"]
+Mode = Literal["uniaxial", "equibiaxial", "pure_shear"]
+ALL_MODELS = ["yeoh", "neo_hooke", "mooney_rivlin", "ogden1", "ogden2", "ogden3"]
+
+NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 
 
 class RubberCfg(Strict):
     uniaxial_csv: str
     relaxation_csv: str
+    # Further homogeneous tests: fitted with the uniaxial data (fit_modes) or, if left out of
+    # fit_modes, shown as the models' predictions against them.
     equibiaxial_csv: str | None = None
     pure_shear_csv: str | None = None
+    fit_modes: list[Mode] | None = None  # default: every mode with a data file
+    mode_weights: dict[Mode, float] = {}  # relative weight of each fitted mode (default 1)
     density_kg_m3: float = Field(1150.0, gt=100, lt=20000)
+    # K0/μ0 (PHYSICS §1.1): D1 = 2/K0 with K0 = ratio · 2 C10. Sets the explicit time step.
     bulk_to_shear_ratio: float = Field(20.0, gt=1, le=10000)
-    hyperelastic_model: HyperModel = "yeoh"
+    hyperelastic_model: RunModel = "yeoh"
+    compare_models: list[HyperModel] = Field(default_factory=lambda: list(ALL_MODELS))
+    # What the uniaxial test measured (as ABAQUS's MODULI=LONG TERM | INSTANTANEOUS):
+    # "long_term" for a quasi-static test that is nearly relaxed, or "instantaneous". The
+    # artefact's C10..C30 are the instantaneous constants the solver's S0 needs (PHYSICS
+    # §1.2: long-term stress = g∞ S0_dev), so long-term fits are divided by g∞ = 1 - Σ g_i.
+    hyperelastic_moduli: Literal["long_term", "instantaneous"] = "long_term"
+    max_strain: float | None = Field(None, gt=0, le=10)  # fit only stretches ≤ 1 + max_strain
+    drucker_stretch_range: tuple[float, float] = (0.1, 10.0)
     prony_terms: Literal["auto"] | int = "auto"
-    max_strain: float | None = Field(None, gt=0, le=10)
+    prony_rel_tolerance: float = Field(0.05, ge=0, le=10)
+    prony_abs_tolerance: float = Field(5e-4, ge=0, le=0.1)
 
     @model_validator(mode="after")
-    def _terms(self) -> "RubberCfg":
+    def _check(self) -> RubberCfg:
         if self.prony_terms != "auto" and not (0 <= self.prony_terms <= 12):
             raise ValueError(f"prony_terms must be 'auto' or an integer 0..12, got {self.prony_terms}")
+        have = {"uniaxial": True, "equibiaxial": bool(self.equibiaxial_csv), "pure_shear": bool(self.pure_shear_csv)}
+        for m in self.fit_modes or []:
+            if not have[m]:
+                raise ValueError(f"fit_modes lists {m} but {m}_csv is not given")
+        if self.fit_modes is not None and not self.fit_modes:
+            raise ValueError("fit_modes must list at least one mode (uniaxial, equibiaxial, pure_shear)")
+        for m, w in self.mode_weights.items():
+            if not w > 0:
+                raise ValueError(f"mode_weights.{m} must be > 0, got {w}")
+        lo, hi = self.drucker_stretch_range
+        if not (0 < lo < 1 < hi):
+            raise ValueError(f"drucker_stretch_range must be [lo, hi] with 0 < lo < 1 < hi, got [{lo}, {hi}]")
         return self
+
+    def modes_with_data(self) -> list[str]:
+        return ["uniaxial"] + [m for m in ("equibiaxial", "pure_shear") if getattr(self, f"{m}_csv")]
+
+    def fitted_modes(self) -> list[str]:
+        return list(self.fit_modes) if self.fit_modes is not None else self.modes_with_data()
 
 
 class CordCfg(Strict):
     cord_modulus_gpa: float = Field(gt=0, le=1000)
     cord_area_mm2: float = Field(gt=0, le=100)
     spacing_mm: float = Field(gt=0, le=100)
-    angle_deg: float = Field(ge=-90, le=90)
+    angle_deg: float = Field(ge=-90, le=90)  # to the circumferential direction
     density_kg_m3: float = Field(gt=100, lt=30000)
-    compression_factor: float = Field(1.0, ge=0, le=1)
+    compression_factor: float = Field(1.0, ge=0, le=1)  # cord stiffness in compression / tension
 
 
 class RayleighCfg(Strict):
@@ -45,7 +85,7 @@ class RayleighCfg(Strict):
     frequencies_hz: tuple[float, float] | None = None
 
     @model_validator(mode="after")
-    def _either(self) -> "RayleighCfg":
+    def _either(self) -> RayleighCfg:
         direct = self.alpha_per_s is not None or self.beta_s is not None
         derived = self.damping_ratio is not None or self.frequencies_hz is not None
         if direct and derived:
@@ -65,3 +105,12 @@ class MaterialsCfg(Strict):
     rubbers: dict[str, RubberCfg] = {}
     reinforcements: dict[str, CordCfg] = {}
     rayleigh: RayleighCfg = RayleighCfg(alpha_per_s=0.0, beta_s=0.0)
+
+    @field_validator("rubbers", "reinforcements")
+    @classmethod
+    def _names(cls, v: dict) -> dict:
+        # The names become HDF5 group names and mesh component names.
+        for k in v:
+            if not NAME.match(k):
+                raise ValueError(f"name '{k}' must be a letter followed by letters, digits or _")
+        return v
