@@ -1,22 +1,94 @@
-"""Config schema of the `tyre` section (CONTRACT: Config; PHYSICS §2)."""
+"""Config schema of the `tyre` section (CONTRACT: Config; PHYSICS §2).
+
+`tyre.mesh` holds everything build-mesh reads besides the size designation and rim width:
+the discretisation (element counts and sizes) and, under `tyre.mesh.construction`, the
+component thicknesses and positions of a passenger radial. Both live under `tyre.mesh`
+because that is the config section whose content enters build-mesh's inputs hash
+(`stages.STAGES`), so changing a thickness rebuilds the mesh.
+
+Defaults give the coarse *quickstart* mesh (about 40 section quads x 60 sectors = 2 400
+hexahedra, smallest edge about 3 mm). The finer *paper* mesh (PHYSICS §2, the paper's
+Fig. 1) is, for example:
+
+    tyre: {mesh: {circumferential_elements: 120, tread_layers: 2, sidewall_layers: 2,
+                  target_size_mm: 6, min_layer_mm: 0}}
+"""
 
 from __future__ import annotations
 
 import re
 
-from pydantic import Field, field_validator
+from pydantic import Field, field_validator, model_validator
 
 from ..schema_base import Strict
 
 SIZE_PATTERN = re.compile(r"^\s*(\d{3})\s*/\s*(\d{2})\s*[ZR]?R\s*(\d{2})\s*$", re.IGNORECASE)
 
 
+class ConstructionCfg(Strict):
+    """Component thicknesses (mm) and positions of a passenger radial (PHYSICS §2).
+
+    Defaults are typical of a 205-265 mm passenger/SUV radial: ~10 mm of tread and undertread
+    at the crown, two steel belts under a cap ply, ~3.5 mm of sidewall rubber outside the
+    carcass, a 1.2 mm inner liner, an 8 x 6 mm bead bundle with an apex filler above it.
+    """
+
+    # crown (outer surface to the innermost cord layer)
+    tread_mm: float = Field(10.0, ge=3, le=40)  # tread + undertread above the cap ply, at the crown centre
+    tread_width_ratio: float = Field(0.75, ge=0.5, le=0.95)  # tread (contact) width / section width
+    crown_radius_ratio: float = Field(3.0, ge=1.0, le=50)  # tread crown radius / section width
+    tread_wing_mm: float = Field(30.0, ge=5, le=100)  # tread wing around the shoulder, along the carcass past the cap edge
+    tread_edge_mm: float = Field(3.0, ge=1, le=10)  # tread thickness where the wing ends on the sidewall
+    under_belt_mm: float = Field(1.2, ge=0.3, le=10)  # rubber from the carcass to belt_1
+    between_belts_mm: float = Field(1.2, ge=0.3, le=10)  # rubber from belt_1 to belt_2
+    under_cap_mm: float = Field(0.8, ge=0.3, le=10)  # rubber from belt_2 to the cap ply
+    belt_1_width_ratio: float = Field(0.96, ge=0.5, le=1.3)  # belt_1 width / tread width
+    belt_2_width_ratio: float = Field(0.88, ge=0.5, le=1.3)  # belt_2 width / tread width (narrower)
+    cap_ply_width_ratio: float = Field(1.00, ge=0.5, le=1.4)  # cap ply width / tread width
+    # sidewall and inside
+    sidewall_mm: float = Field(3.5, ge=1, le=20)  # sidewall rubber outside the carcass
+    inner_liner_mm: float = Field(1.2, ge=0.3, le=5)
+    max_width_height_ratio: float = Field(0.55, ge=0.3, le=0.8)  # height of the max section width above the bead seat / section height
+    # bead
+    bead_width_mm: float = Field(8.0, ge=3, le=40)  # bundle (with carcass wrap) across the bead
+    bead_height_mm: float = Field(6.0, ge=3, le=40)  # bundle height
+    bead_base_mm: float = Field(3.0, ge=1, le=15)  # rubber between the bundle and the rim seat
+    toe_mm: float = Field(3.0, ge=0.5, le=15)  # inner rubber at the bead (the liner thickens into the toe)
+    rim_strip_mm: float = Field(5.0, ge=0.5, le=15)  # rubber outside the turn-up at the flange
+    apex_height_mm: float = Field(35.0, ge=5, le=120)  # apex tip above the bead seat
+    turn_up_height_mm: float = Field(45.0, ge=5, le=150)  # carcass turn-up end above the bead seat
+    flange_contact_mm: float = Field(12.0, ge=2, le=30)  # height of the heel's contact with the rim flange
+
+    @model_validator(mode="after")
+    def _order(self) -> ConstructionCfg:
+        if not self.belt_2_width_ratio < self.belt_1_width_ratio:
+            raise ValueError(
+                f"belt_2_width_ratio ({self.belt_2_width_ratio}) must be below belt_1_width_ratio "
+                f"({self.belt_1_width_ratio}): the upper belt is the narrower one"
+            )
+        if self.cap_ply_width_ratio < self.belt_1_width_ratio:
+            raise ValueError(
+                f"cap_ply_width_ratio ({self.cap_ply_width_ratio}) must be at least belt_1_width_ratio "
+                f"({self.belt_1_width_ratio}): the cap ply covers the belt edges"
+            )
+        if self.apex_height_mm <= self.bead_base_mm + self.bead_height_mm:
+            raise ValueError(
+                f"apex_height_mm ({self.apex_height_mm}) must exceed bead_base_mm + bead_height_mm "
+                f"({self.bead_base_mm + self.bead_height_mm}): the apex sits on the bead bundle"
+            )
+        if self.tread_edge_mm >= self.tread_mm:
+            raise ValueError(f"tread_edge_mm ({self.tread_edge_mm}) must be below tread_mm ({self.tread_mm})")
+        return self
+
+
 class MeshCfg(Strict):
-    circumferential_elements: int = Field(60, ge=12, le=2000)
-    tread_layers: int = Field(2, ge=1, le=20)
-    sidewall_layers: int = Field(1, ge=1, le=20)
-    target_size_mm: float = Field(10.0, gt=0.5, le=100)
-    section_file: str | None = None
+    circumferential_elements: int = Field(60, ge=12, le=2000)  # equal sectors of the revolved mesh
+    tread_layers: int = Field(1, ge=1, le=20)  # element layers through tread + undertread
+    sidewall_layers: int = Field(1, ge=1, le=20)  # element layers outside the carcass (sidewall; belt package in the crown)
+    target_size_mm: float = Field(20.0, ge=1.0, le=100)  # element size along the contour
+    min_layer_mm: float = Field(2.5, ge=0, le=20)  # thinner element layers (inner liner, belt-package groups) merge into a neighbour
+    section_file: str | None = None  # user section (.json/.npz native, or a meshio format); replaces the generated one
+    construction: ConstructionCfg = ConstructionCfg()
 
 
 class TyreCfg(Strict):
