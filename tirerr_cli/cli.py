@@ -86,7 +86,28 @@ def _stage_command(stage_name: str):
 
 
 for _s in STAGES:
-    app.command(_s.name)(_stage_command(_s.name))
+    if _s.name != "simulate":
+        app.command(_s.name)(_stage_command(_s.name))
+
+
+@app.command("simulate")
+def simulate_cmd(
+    config: Path = typer.Argument(..., help="Run config (YAML)."),
+    set_: Optional[List[str]] = SetOpt,
+    out: Optional[Path] = OutOpt,
+    force: bool = ForceOpt,
+    resume: bool = typer.Option(False, "--resume", help="Continue from RUN/sim_checkpoint.npz."),
+    verbose: bool = VerboseOpt,
+) -> None:
+    """Run the simulate stage: CONFIG -> RUN/sim.h5 (+ RUN/frames.xdmf)."""
+
+    def body():
+        cfg, run_dir = _load(config, set_, out, verbose)
+        t0 = time.perf_counter()
+        execute(BY_NAME["simulate"], cfg, run_dir, force=force, skip_unchanged=False, resume=resume)
+        log.info("simulate done in %.1f s", time.perf_counter() - t0)
+
+    _guard(body)
 
 
 @app.command("report")

@@ -30,11 +30,11 @@ class ContactCfg(Strict):
 class SimulationCfg(Strict):
     time_step_safety: float = Field(0.9, gt=0, le=1)
     target_dt_s: float | None = Field(None, gt=0)
-    hourglass_coefficient: float = Field(0.05, ge=0, le=1)
+    hourglass_coefficient: float = Field(0.1, ge=0, le=1)
     history_interval_s: float = Field(2e-4, gt=0)
     frame_interval_s: float = Field(0.02, gt=0)
     checkpoint_interval_s: float = Field(120.0, gt=0)
     threads: int = Field(0, ge=0, le=256)
     inflation_time_s: float = Field(0.02, gt=0)
-    settle_time_s: float = Field(0.03, ge=0)
+    settle_time_s: float = Field(0.06, ge=0)
     energy_error_limit: float = Field(0.05, gt=0, le=10)

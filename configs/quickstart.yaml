@@ -1,0 +1,33 @@
+# Quick-start case: the real model (fitted compounds, cord layers, quarter car, rough road)
+# on a coarse mesh and a short road, so `make run` finishes in minutes on 2 cores.
+# The paper-fidelity cases are in configs/paper/.
+extends: materials_default.yaml
+name: quickstart
+output_dir: runs
+
+tyre:
+  size: 235/60R18
+  inflation_kpa: 200
+  mesh:
+    circumferential_elements: 60     # 6° sectors, ~39 mm of tread per element
+    tread_layers: 1
+    sidewall_layers: 1
+    target_size_mm: 10
+
+vehicle:
+  speed_kmh: 30
+  chassis_mass_kg: 306               # 306 kg × 9.8 m/s² = 3000 N (P Fig. 10)
+  gravity_m_s2: 9.8
+  suspension: {stiffness_n_per_m: 30000, damping_ns_per_m: 1500}
+
+road:
+  profile: psd
+  surface: rough_runway
+  seed: 1
+  spacing_mm: 5
+  flat_length_m: 1.0                 # the static load step starts the chassis at equilibrium
+  transition_length_m: 1.2
+  calc_revolutions: 3
+  run_out_m: 0.3
+
+contact: {friction: 1.0}

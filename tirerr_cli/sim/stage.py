@@ -1,0 +1,293 @@
+"""simulate: the tyre inflated, loaded by the quarter car and rolled over the road
+(PHYSICS §3; P §2.1-2.4). RUN/materials.h5 + mesh.h5 + road.h5 -> RUN/sim.h5 (+ frames.xdmf).
+
+Progress with ETA; checkpoints every `simulation.checkpoint_interval_s` of wall time and on
+SIGINT/SIGTERM; `tirerr simulate CONFIG --resume` continues from the last checkpoint and
+ends with the same histories as an uninterrupted run (the step loop is deterministic and
+chunked at fixed step counts).
+"""
+
+from __future__ import annotations
+
+import logging
+import signal
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..artefacts import atomic_path
+from ..config import ConfigError
+from ..solver import SolverBlowUp
+from ..solver.integrator import A_WR, SC_EREF, SC_EREFSET
+from . import checkpoint
+from .frames import FrameStore
+from .inputs import load_materials, load_mesh, load_road
+from .progress import RunProgress
+from .tyre import PhaseSpec, TyreModelFactory
+
+log = logging.getLogger("tirerr")
+
+CHUNK_STEPS = 1000  # steps between progress / signal / checkpoint checks (fixed: determinism)
+
+
+class Interrupted(Exception):
+    pass
+
+
+class SimulationRun:
+    """Drives the phases; owns the histories, frames and checkpoint of one simulate stage."""
+
+    def __init__(self, ctx):
+        self.ctx = ctx
+        self.cfg = ctx.cfg
+        rd = ctx.run_dir
+        self.mesh = load_mesh(rd / "mesh.h5")
+        self.mats = load_materials(rd / "materials.h5")
+        self.road = load_road(rd / "road.h5")
+        self.fac = TyreModelFactory(self.cfg, self.mesh, self.mats, self.road)
+        self.ckpt_path = rd / "sim_checkpoint.npz"
+        self.hist: dict[str, list[np.ndarray]] = {}
+        self.pre_hist: dict[str, list[np.ndarray]] = {}
+        self.meta: dict = {"phase": "inflate", "inputs_sha256": ctx.inputs_sha256}
+        self.frames = FrameStore()
+        self._stop = False
+        self.wall0 = time.perf_counter()
+        self.wall_prev = 0.0
+
+    # ------------------------------------------------------------------ model per phase
+    def _model(self, phase: PhaseSpec):
+        m = self.fac.build(phase, self.meta.get("road_datum_z_m"))
+        sim = self.cfg.simulation
+        est = m.stable_dt(safety=sim.time_step_safety)
+        self.meta.setdefault("dt_estimate_s", est["dt"])
+        self.meta.setdefault("dt_critical", {k: (float(v) if np.isscalar(v) else v) for k, v in est.items()})
+        target = sim.target_dt_s
+        if target is not None and target > est["dt"]:
+            ms = m.mass_scale(target, safety=sim.time_step_safety)
+            self.meta["added_mass_fraction"] = float(ms["added_fraction"])
+            self.meta["added_mass_by_group"] = {k: float(v) for k, v in ms["by_group"].items()}
+            m.set_dt(target)
+        else:
+            self.meta.setdefault("added_mass_fraction", 0.0)
+            m.set_dt(None, safety=sim.time_step_safety)
+        if self.cfg.simulation.threads:
+            m.num_threads = self.cfg.simulation.threads
+        return m
+
+    def _append(self, store, h: dict):
+        for k, v in h.items():
+            store.setdefault(k, []).append(np.asarray(v))
+
+    def _history_every(self, dt):
+        return max(1, int(round(self.cfg.simulation.history_interval_s / dt)))
+
+    # ------------------------------------------------------------------ phases
+    def run(self, resume: bool):
+        state = None
+        if resume:
+            if not self.ckpt_path.is_file():
+                raise ConfigError(f"--resume: no checkpoint at {self.ckpt_path}; run without --resume")
+            state, hist, meta = checkpoint.load(self.ckpt_path)
+            if meta.get("inputs_sha256") != self.ctx.inputs_sha256:
+                raise ConfigError("--resume: the checkpoint was made with other inputs; run with --force instead")
+            self.meta = meta
+            self.hist = {k[5:]: [v] for k, v in hist.items() if k.startswith("roll/")}
+            self.pre_hist = {k[4:]: [v] for k, v in hist.items() if k.startswith("pre/")}
+            self.frames = FrameStore.from_arrays({k[6:]: v for k, v in hist.items() if k.startswith("frame/")})
+            self.wall_prev = float(meta.get("wall_s", 0.0))
+            log.info("resuming from %s (phase %s, t = %.4f s)", self.ckpt_path, meta["phase"], float(state["scal"][0]))
+        old = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+        for s in old:
+            signal.signal(s, self._on_signal)
+        try:
+            if self.meta["phase"] == "inflate":
+                state = self._phase_inflate(state)
+            if self.meta["phase"] == "load":
+                state = self._phase_load(state)
+            if self.meta["phase"] == "roll":
+                state = self._phase_roll(state)
+        finally:
+            for s, h in old.items():
+                signal.signal(s, h)
+        return state
+
+    def _on_signal(self, signum, frame):
+        self._stop = True
+
+    def _advance(self, model, store, label: str, progress=None, frames=False, x0=0.0):
+        """Run to the phase's end step in fixed chunks; check for interruption and checkpoint between chunks."""
+        every = self._history_every(model.dt)
+        frame_every = max(1, int(round(self.cfg.simulation.frame_interval_s / model.dt)))
+        target_step = self.meta[f"{label}_end_step"]
+        last_ckpt = time.perf_counter()
+        while model.step_count < target_step:
+            s = model.step_count
+            k = min(CHUNK_STEPS - s % CHUNK_STEPS, target_step - s)
+            try:
+                h = model.run(k, history_every=every, chunk=k, energy_tol=self.cfg.simulation.energy_error_limit)
+            except SolverBlowUp as exc:
+                self._append(store, model._hist_dict(model._hist_runs[-1]))
+                self._write_failed(str(exc))
+                raise ConfigError(
+                    f"simulate: the run blew up in phase '{label}': {exc}. The history so far is in "
+                    f"{self.ctx.run_dir / 'sim_failed.h5'}; try a smaller simulation.time_step_safety "
+                    "or a finer tyre.mesh"
+                ) from None
+            self._append(store, h)
+            if frames and model.step_count // frame_every != s // frame_every:
+                self.frames.add(model, self.fac, self.meta)
+            if progress is not None:
+                rb_x = float(model._ST.rb_xc[0, 0])
+                progress.update(rb_x - x0, model.step_count)
+            now = time.perf_counter()
+            if self._stop or now - last_ckpt > self.cfg.simulation.checkpoint_interval_s:
+                self._checkpoint(model)
+                last_ckpt = now
+                if self._stop:
+                    raise Interrupted(f"interrupted at t = {model.time:.4f} s; checkpoint written: "
+                                      f"resume with `tirerr simulate CONFIG --resume`")
+
+    def _checkpoint(self, model):
+        hist = {f"roll/{k}": np.concatenate(v) for k, v in self.hist.items()}
+        hist.update({f"pre/{k}": np.concatenate(v) for k, v in self.pre_hist.items()})
+        hist.update({f"frame/{k}": v for k, v in self.frames.arrays().items()})
+        self.meta["wall_s"] = self.wall_prev + time.perf_counter() - self.wall0
+        checkpoint.save(self.ckpt_path, model.get_state(), hist, self.meta)
+
+    def _transfer(self, m, st, e_before: float) -> float:
+        """Load a state into the next phase's model. A phase switch changes the loads (spring
+        preload, the rolling start), which changes the stored energy at once: that energy is
+        booked as work of the rig, so ETOTAL stays continuous over the whole run."""
+        eref = float(st["scal"][SC_EREF])
+        st["scal"][SC_EREFSET] = 0.0
+        m.set_state(st)
+        m.run(1, history_every=1, chunk=1)
+        jump = float(m.energies()["total_j"]) - e_before
+        st2 = m.get_state()
+        st2["acc"][A_WR] += jump
+        st2["scal"][SC_EREF] = eref
+        st2["scal"][SC_EREFSET] = 1.0
+        m.set_state(st2)
+        return jump
+
+    def _phase_inflate(self, state):
+        sim = self.cfg.simulation
+        m = self._model(PhaseSpec("inflate", self.fac.qs_alpha_per_s, "held", False))
+        if state is not None:
+            m.set_state(state)
+        t_end = 1.5 * sim.inflation_time_s
+        self.meta.setdefault("inflate_end_step", int(np.ceil(t_end / m.dt)))
+        log.info("inflate to %.0f kPa: %d steps of %.3g s", self.cfg.tyre.inflation_kpa, self.meta["inflate_end_step"], m.dt)
+        self._advance(m, self.pre_hist, "inflate")
+        x = m.positions
+        tn = self.fac.tread_nodes
+        self.meta["unloaded_radius_m"] = float(-x[tn, 2].min())
+        self.meta["inflated_outer_diameter_m"] = float(2 * np.hypot(x[tn, 0], x[tn, 2]).max())
+        # the road surface just under the inflated tyre
+        self.meta["road_datum_z_m"] = float(x[tn, 2].min() - 0.5e-3)
+        self.meta["phase"] = "load"
+        self.meta["total_end_inflate_j"] = float(m.energies()["total_j"])
+        return m.get_state()
+
+    def _phase_load(self, state):
+        sim = self.cfg.simulation
+        v = self.cfg.vehicle
+        m = self._model(PhaseSpec("load", self.fac.qs_alpha_per_s, "loaded", True))
+        if self.meta.get("load_start", True):
+            self.meta["load_start_energy_j"] = self._transfer(m, state, self.meta["total_end_inflate_j"])
+            self.meta["load_start"] = False
+        else:
+            m.set_state(state)
+        t_end = m.time + max(sim.settle_time_s, 1e-3)
+        self.meta.setdefault("load_end_step", m.step_count + int(np.ceil((t_end - m.time) / m.dt)))
+        log.info("static load %.0f N onto the road", v.chassis_mass_kg * v.gravity_m_s2)
+        self._advance(m, self.pre_hist, "load")
+        st = m.get_state()
+        datum = self.meta["road_datum_z_m"]
+        rim_z = float(st["rb_xc"][0, 2])
+        R_l = rim_z - datum
+        R_u = self.meta["unloaded_radius_m"] + 0.5e-3  # axle height over the datum, unloaded
+        delta = R_u - R_l
+        e = m.energies()
+        fz_contact = float(self.pre_hist["contact_fz"][-1][-1]) if self.pre_hist.get("contact_fz") else float("nan")
+        x = m.positions
+        tn = self.fac.tread_nodes
+        road_z = self.fac.road_polyline(datum).height(x[tn, 0])
+        inside = x[tn, 2] <= road_z + 0.2e-3
+        fp = float(np.ptp(x[tn[inside], 0])) if inside.any() else 0.0
+        self.meta.update(
+            loaded_radius_m=R_l, static_deflection_m=delta, static_contact_force_n=fz_contact,
+            vertical_stiffness_n_per_m=fz_contact / delta if delta > 0 else float("nan"),
+            footprint_length_m=fp, total_end_load_j=float(e["total_j"]),
+        )
+        # rolling start: rigid rotation about the axle at v / R. R is only a starting guess
+        # (free rolling finds its own radius within a few revolutions): loaded radius + δ/3.
+        self.fac.rolling_radius_m = R_l + delta / 3.0
+        self.meta["initial_rolling_radius_m"] = self.fac.rolling_radius_m
+        self.meta["phase"] = "roll"
+        self.meta["roll_start"] = True
+        return st
+
+    def _start_rolling(self, m, st):
+        """Superpose translation at v and spin v/R on the loaded state; reset the chassis to
+        its spring equilibrium; book the energy put in as work of the rig."""
+        v = self.fac.v_m_s
+        w = v / self.meta["initial_rolling_radius_m"]
+        c = st["rb_xc"][0].copy()
+        omega = np.array([0.0, w, 0.0])
+        st["v"] = st["v"] + np.array([v, 0.0, 0.0]) + np.cross(omega, st["x"] - c)
+        st["rb_vc"][0] = st["rb_vc"][0] + np.array([v, 0.0, 0.0])
+        st["rb_w"][0] = st["rb_w"][0] + omega
+        st["rb_vref"][0] = st["rb_vref"][0] + np.array([v, 0.0, 0.0])
+        st["qc_z"][0] = st["rb_xc"][0, 2] + self.fac.QC_HEIGHT_M
+        st["qc_v"][0] = st["rb_vc"][0, 2]
+        self.meta["rolling_start_energy_j"] = self._transfer(m, st, self.meta["total_end_load_j"])
+
+    def _phase_roll(self, state):
+        m = self._model(PhaseSpec("roll", None, "rolling", True))
+        if self.meta.get("roll_start"):
+            self._start_rolling(m, state)
+            self.meta["roll_start"] = False
+            self.meta["roll_start_step"] = m.step_count
+            self.meta["roll_start_time_s"] = m.time
+            self.meta["roll_x0_m"] = float(m.get_state()["rb_xc"][0, 0])
+        else:
+            m.set_state(state)
+        total_m = float(self.road.attrs["total_length_m"]) if "total_length_m" in self.road.attrs else float(self.road.x_m[-1])
+        run_out = float(self.road.attrs.get("run_out_m", 0.0))
+        dist = max(total_m - run_out, float(self.road.attrs["calc_start_m"]) + float(self.road.attrs.get("calc_length_m", 0)))
+        t_roll = dist / self.fac.v_m_s
+        self.meta.setdefault("roll_end_step", self.meta["roll_start_step"] + int(np.ceil(t_roll / m.dt)))
+        log.info("rolling %.2f m at %.0f km/h: %d steps of %.3g s", dist, self.cfg.vehicle.speed_kmh,
+                 self.meta["roll_end_step"] - m.step_count, m.dt)
+        with RunProgress(dist, "m", "rolling") as prog:
+            self._advance(m, self.hist, "roll", progress=prog, frames=True, x0=self.meta["roll_x0_m"])
+        self.meta["phase"] = "done"
+        self.meta["wall_s"] = self.wall_prev + time.perf_counter() - self.wall0
+        self.model = m
+        return m.get_state()
+
+    # ------------------------------------------------------------------ output
+    def _write_failed(self, why: str):
+        from .output import write_sim
+
+        with atomic_path(self.ctx.run_dir / "sim_failed.h5") as tmp:
+            write_sim(tmp, self, failed=why)
+
+
+def run(ctx) -> None:
+    from .output import write_sim
+
+    resume = bool(ctx.extra.get("resume"))
+    sr = SimulationRun(ctx)
+    try:
+        sr.run(resume)
+    except Interrupted as exc:
+        log.warning(str(exc))
+        raise KeyboardInterrupt from None
+    with ctx.open_artefact() as f:
+        write_sim(f, sr)
+    sr.frames.write_xdmf(ctx.run_dir, sr.mesh)
+    if sr.ckpt_path.exists():
+        sr.ckpt_path.unlink()

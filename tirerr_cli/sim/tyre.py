@@ -1,0 +1,170 @@
+"""The tyre model of the simulate stage, assembled on the solver API (PHYSICS §3; P §2.1-2.4).
+
+Three phases share one mesh and one solver state (transferred with get_state/set_state):
+  1. inflate: rim held, follower pressure ramped on the inner surface, mass damping high so
+     the tyre comes to rest (a quasi-static step, as ABAQUS users do with a *STATIC step);
+  2. load: rim free vertically under the quarter car (spring preloaded with m g, so the
+     chassis starts at its own equilibrium), tyre pressed onto the flat road, damped;
+  3. roll: every node given the rigid motion of translation at v plus spin v/R, the rim's
+     x velocity held at v (its reaction is the spindle Fx), spin free (no torque), z free.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..solver import Amplitude, Material, Model, Road
+from .inputs import Materials, RoadProfile, TyreMesh
+
+log = logging.getLogger("tirerr")
+
+# Component -> rubber whose constants it takes when the component has no rubber of its own:
+# the bead region is tied to the rim (rigid), the apex compound is the nearest stiff rubber.
+FALLBACK_RUBBER = {"bead": "apex", "undertread": "tread", "carcass": "sidewall"}
+
+
+@dataclass
+class PhaseSpec:
+    name: str
+    alpha_per_s: float | None  # None: the material's Rayleigh alpha
+    rim: str  # "held" | "loaded" | "rolling"
+    contact: bool
+
+
+def rubber_for(component: str, mats: Materials) -> str:
+    if component in mats.rubbers:
+        return component
+    fb = FALLBACK_RUBBER.get(component)
+    if fb in mats.rubbers:
+        return fb
+    return next(iter(mats.rubbers))
+
+
+def inflow_faces(nodes: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Inner faces ordered so that their right-hand normal points into the air cavity (the
+    solver's convention: force = -p n dA pushes the wall away from the cavity). The mesh
+    stores them with the normal into the material; check rather than assume: at the crown
+    the pressure must push radially outward."""
+    p = nodes[faces]
+    n = np.cross(p[:, 2] - p[:, 0], p[:, 3] - p[:, 1])
+    c = p.mean(axis=1)
+    r = np.hypot(c[:, 0], c[:, 2])
+    crown = r > np.percentile(r, 90)
+    radial = np.stack([c[:, 0], np.zeros(len(c)), c[:, 2]], 1) / r[:, None]
+    outward = np.einsum("ij,ij->i", -n[crown], radial[crown]).mean()
+    return faces if outward > 0 else faces[:, ::-1].copy()
+
+
+class TyreModelFactory:
+    """Builds a solver Model for a phase; all phases have the same structure, so a state from
+    one phase loads into the next."""
+
+    # Mid-band vertical stiffness of a passenger tyre (PHYSICS §6: 180-330 N/mm), used only
+    # to precompress the spring for the static load step; the stiffness is then measured.
+    K_TYRE_GUESS_N_PER_M = 250e3
+    QC_HEIGHT_M = 0.5  # chassis reference point above the axle (any value: only gaps matter)
+
+    def __init__(self, cfg, mesh: TyreMesh, mats: Materials, road: RoadProfile):
+        self.cfg, self.mesh, self.mats, self.road = cfg, mesh, mats, road
+        self.v_m_s = cfg.vehicle.speed_kmh / 3.6
+        self.R0_m = 0.5 * mesh.outer_diameter_m
+        names = mesh.component_names
+        comp = mesh.hex_component
+        # rim slaves: bead seat nodes plus every node of the bead region (steel bundle)
+        rim = set(mesh.bead_nodes.tolist())
+        if "bead" in names:
+            rim.update(np.unique(mesh.hex[comp == names.index("bead")]).tolist())
+        self.rim_nodes = np.array(sorted(rim), np.int64)
+        self.tread_nodes = np.setdiff1d(mesh.tread_nodes, self.rim_nodes)
+        self.faces = inflow_faces(mesh.nodes_m, mesh.inner_faces)
+        self.road_datum_z_m = None  # set after inflation (road surface placed under the tyre)
+        self.rolling_radius_m = None
+        self.qs_alpha_per_s = 2.0 * 0.7 * 2 * np.pi * 60.0  # ~70 % critical near the first modes
+
+    # -- pieces ------------------------------------------------------------------------
+    def _materials(self, model: Model, alpha_override):
+        sim = self.cfg.simulation
+        ids = {}
+        dens = self.mesh.attrs.get("component_density_kg_m3")
+        for ci, cname in enumerate(self.mesh.component_names):
+            rname = rubber_for(cname, self.mats)
+            r = self.mats.rubbers[rname]
+            rho = r.density_kg_m3
+            if cname == "bead" and dens is not None:
+                rho = float(np.asarray(dens)[ci])
+            ids[ci] = model.add_material(Material(
+                density=rho, C10=r.C10_pa, C20=r.C20_pa, C30=r.C30_pa, D1=r.D1_per_pa,
+                prony_g=r.prony_g, prony_tau=r.prony_tau_s,
+                alpha=self.mats.alpha_per_s if alpha_override is None else alpha_override,
+                beta=self.mats.beta_s, hourglass=sim.hourglass_coefficient,
+            ))
+        return ids
+
+    def build(self, phase: PhaseSpec, road_datum_z_m: float | None = None) -> Model:
+        cfg, mesh = self.cfg, self.mesh
+        model = Model(mesh.nodes_m)
+        ids = self._materials(model, phase.alpha_per_s)
+        mat_of_elem = np.array([ids[c] for c in mesh.hex_component], np.int64)
+        model.add_hexes(mesh.hex, mat_of_elem)
+        for layer, quads in mesh.membranes.items():
+            cp = self.mats.cords.get(layer)
+            if cp is None:
+                log.warning("no reinforcement named %s in materials: its membranes are left out", layer)
+                continue
+            model.add_membranes(
+                quads, E_c=cp.modulus_pa, A_c=cp.area_m2, s=cp.spacing_m,
+                density_area=cp.area_density_kg_m2, direction=mesh.membrane_directions.get(layer),
+                angle_deg=None if mesh.membrane_directions.get(layer) is not None else cp.angle_deg,
+                compression_factor=cp.compression_factor,
+            )
+        p_pa = cfg.tyre.inflation_kpa * 1e3
+        model.add_pressure(self.faces, p_pa, Amplitude.smooth_ramp(cfg.simulation.inflation_time_s))
+        g = cfg.vehicle.gravity_m_s2
+        model.set_gravity((0.0, 0.0, -g))
+        v = self.v_m_s
+        if phase.rim == "held":
+            dofs = dict(x="fixed", y="fixed", z="fixed", rx="fixed", ry="fixed", rz="fixed")
+        elif phase.rim == "loaded":
+            dofs = dict(x="fixed", y="fixed", z="free", rx="fixed", ry="fixed", rz="fixed")
+        else:
+            dofs = dict(x=("velocity", v), y="fixed", z="free", rx="fixed", ry="free", rz="fixed")
+        I = cfg.vehicle.rim_inertia_kg_m2
+        rb = model.add_rigid_body(
+            self.rim_nodes, ref_point=(0.0, 0.0, 0.0), mass=cfg.vehicle.rim_mass_kg,
+            inertia=np.diag([0.6 * I, I, 0.6 * I]), dofs=dofs,
+        )
+        m_c = cfg.vehicle.chassis_mass_kg
+        k = cfg.vehicle.suspension.stiffness_n_per_m
+        preload = m_c * g
+        if phase.rim == "loaded":
+            # The chassis is held while the tyre takes the load (its 1-2 Hz mode would need
+            # seconds to settle); the spring is precompressed by the expected tyre deflection
+            # so that it carries m g once the rim has come down onto the road.
+            preload += k * (m_c + cfg.vehicle.rim_mass_kg) * g / self.K_TYRE_GUESS_N_PER_M
+        c = cfg.vehicle.suspension.damping_ns_per_m
+        if phase.rim == "loaded":
+            # with the chassis held, the damper acts on the rim's absolute velocity: make it
+            # near-critical for the rim on the tyre so the static step settles in a few periods
+            c = max(c, 2.0 * 0.8 * np.sqrt(self.K_TYRE_GUESS_N_PER_M * cfg.vehicle.rim_mass_kg))
+        model.add_quarter_car(
+            rb, mass=m_c, k=k, c=c, preload=preload,
+            height=self.QC_HEIGHT_M, fixed=(phase.rim != "rolling"),
+        )
+        datum = road_datum_z_m if road_datum_z_m is not None else -10.0 * self.R0_m
+        model.set_road(self.road_polyline(datum), self.tread_nodes, mu=cfg.contact.friction,
+                       penalty_scale=cfg.contact.penalty_scale, damping_ratio=cfg.contact.damping_ratio)
+        return model
+
+    def road_polyline(self, datum_z_m: float) -> Road:
+        """The road profile as the solver's uniform polyline, in model coordinates: x of the
+        profile is travel from the start (the axle starts at x = 0), flat behind the tyre."""
+        x, z = self.road.x_m, self.road.z_m
+        dx = max(float(np.min(np.diff(x))), 1e-3) if len(x) > 1 else 5e-3
+        dx = min(dx, float(np.median(np.diff(x)))) if len(x) > 1 else dx
+        x0 = -2.0 * self.R0_m
+        xg = np.arange(x0, x[-1] + 2 * self.R0_m, dx)
+        zg = np.interp(xg, x, z, left=z[0], right=z[-1])
+        return Road(x0=x0, dx=dx, z=zg + datum_z_m)
