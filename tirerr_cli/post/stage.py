@@ -19,6 +19,7 @@ DISSIPATIONS = {
     "damping_j": "Rayleigh + bulk viscosity",
     "friction_j": "friction",
     "suspension_j": "suspension damper",
+    "contact_damping_j": "contact damping",
     "artificial_j": "hourglass (artificial)",
 }
 STORED = ("kinetic_j", "internal_j", "contact_j", "spring_j")

@@ -52,6 +52,7 @@ class SimulationRun:
         self.meta: dict = {"phase": "inflate", "inputs_sha256": ctx.inputs_sha256}
         self.frames = FrameStore()
         self._stop = False
+        self.stop_at_step = ctx.extra.get("stop_at_step")
         self.wall0 = time.perf_counter()
         self.wall_prev = 0.0
 
@@ -140,6 +141,8 @@ class SimulationRun:
             if progress is not None:
                 rb_x = float(model._ST.rb_xc[0, 0])
                 progress.update(rb_x - x0, model.step_count)
+            if self.stop_at_step is not None and model.step_count >= self.stop_at_step:
+                self._stop = True  # test hook: an interruption at a known step
             now = time.perf_counter()
             if self._stop or now - last_ckpt > self.cfg.simulation.checkpoint_interval_s:
                 self._checkpoint(model)

@@ -1,0 +1,81 @@
+"""simulate end to end on the tiny config: contract histories, checks, interrupt + resume.
+
+The tiny case (configs/tiny.yaml) is the real model on a very coarse mesh, so the checks here
+are the ones that hold at any resolution (energy balance, kinematics), not the plausibility
+bands of PHYSICS §6, which the quick-start and paper meshes are judged against.
+"""
+
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from tirerr_cli.config import load_config
+from tirerr_cli.stages import BY_NAME, STAGES, execute
+
+ROOT = Path(__file__).resolve().parents[2]
+pytestmark = pytest.mark.slow
+
+SHORT = ["road.calc_revolutions=0.3", "road.run_out_m=0.0", "road.transition_length_m=0.1"]
+
+
+@pytest.fixture(scope="module")
+def upstream(tmp_path_factory):
+    run = tmp_path_factory.mktemp("sim")
+    cfg = load_config(ROOT / "configs" / "tiny.yaml", SHORT)
+    for st in STAGES[:3]:
+        execute(st, cfg, run)
+    return cfg, run
+
+
+def _copy_upstream(src: Path, dst: Path):
+    dst.mkdir(parents=True, exist_ok=True)
+    for n in ("materials.h5", "mesh.h5", "road.h5"):
+        (dst / n).write_bytes((src / n).read_bytes())
+
+
+def test_simulate_contract_and_checks(upstream, tmp_path):
+    cfg, run = upstream
+    execute(BY_NAME["simulate"], cfg, run)
+    with h5py.File(run / "sim.h5") as f:
+        h = f["history"]
+        for k in ("time_s", "x_m", "rim_angle_rad", "rim_omega_rad_s", "spindle_fx_n", "spindle_fz_n",
+                  "chassis_z_m", "rim_z_m", "contact_force_n"):
+            assert h[k].shape == h["time_s"].shape, k
+        for k in ("kinetic_j", "internal_j", "viscous_j", "damping_j", "friction_j", "artificial_j",
+                  "external_work_j", "total_j"):
+            assert h["energy"][k].shape == h["time_s"].shape, k
+        for k in ("dt_s", "n_steps", "added_mass_fraction", "wall_s", "inputs_sha256"):
+            assert k in f.attrs
+        c = dict(f["checks"].attrs)
+        x = h["x_m"][()]
+        v = cfg.vehicle.speed_kmh / 3.6
+        # the rim is held at v: travel grows at v exactly
+        assert np.allclose(np.diff(x) / np.diff(h["time_s"][()]), v, rtol=1e-9)
+        # PHYSICS §3: ETOTAL constant to 1 % of the largest energy
+        assert c["energy_drift_fraction"] < 0.01
+        # the tyre rolls: rim angle grows, rolling radius between loaded and unloaded radius
+        assert h["rim_angle_rad"][-1] > 0
+        assert c["loaded_radius_m"] < c["unloaded_radius_m"]
+        om = h["rim_omega_rad_s"][()]
+        r_roll = v / om[len(om) // 2:].mean()
+        assert c["loaded_radius_m"] - 5e-3 < r_roll < c["unloaded_radius_m"] + 2e-3
+    assert (run / "frames.xdmf").is_file()
+    assert not (run / "sim_checkpoint.npz").exists()
+
+
+def test_interrupt_and_resume_match_uninterrupted(upstream, tmp_path):
+    cfg, run = upstream
+    a, b = tmp_path / "a", tmp_path / "b"
+    _copy_upstream(run, a)
+    _copy_upstream(run, b)
+    execute(BY_NAME["simulate"], cfg, a)
+    with pytest.raises(KeyboardInterrupt):
+        execute(BY_NAME["simulate"], cfg, b, stop_at_step=9000)
+    assert (b / "sim_checkpoint.npz").is_file() and not (b / "sim.h5").exists()
+    execute(BY_NAME["simulate"], cfg, b, resume=True)
+    with h5py.File(a / "sim.h5") as fa, h5py.File(b / "sim.h5") as fb:
+        for k in ("time_s", "x_m", "spindle_fx_n", "spindle_fz_n", "rim_angle_rad"):
+            np.testing.assert_array_equal(fa["history"][k][()], fb["history"][k][()])
+        np.testing.assert_array_equal(fa["history/energy/total_j"][()], fb["history/energy/total_j"][()])
