@@ -1,1 +1,164 @@
-"""solver stage."""
+"""Explicit finite-element dynamics core of tirerr (PHYSICS.md §1, §3; issue 4).
+
+Everything is SI (m, kg, s, N, Pa, J).  Plain Python builds the model from numpy
+arrays; the whole step loop for a chunk of steps is one numba ``@njit`` function
+(``integrator.advance``), so there is no Python inside the time loop.
+
+Quick start
+-----------
+::
+
+    from tirerr_cli.solver import Model, Material, Amplitude, Road
+
+    m = Model(nodes)                                  # (N,3) float, m
+    rub = m.add_material(Material(density=1100.0, C10=0.5e6, C20=-0.05e6, C30=0.01e6,
+                                  D1=2/(20*1e6),      # K0 = 2/D1 [Pa]
+                                  prony_g=[0.2, 0.1], prony_tau=[1e-3, 1e-1],   # -, s
+                                  alpha=0.0, beta=1e-6,                         # 1/s, s
+                                  hourglass=0.1))                              # -
+    m.add_hexes(hex_conn, rub)                        # (E,8) VTK_HEXAHEDRON order, positive volume
+    lay = m.add_membranes(quads, E_c=200e9, A_c=0.2e-6, s=1e-3, density_area=1.5,
+                          angle_deg=20.0)             # or direction=(3,) / (M,3)
+    m.add_pressure(inner_faces, 200e3, Amplitude.smooth_ramp(0.02))
+    m.set_gravity((0, 0, -9.8))
+    rb = m.add_rigid_body(bead_nodes, ref_point=(0, 0, 0), mass=10.0,
+                          inertia=np.diag([0.3, 0.5, 0.3]),
+                          dofs=dict(x=("velocity", 8.33), y="fixed", z="free",
+                                    rx="fixed", ry="free", rz="fixed"))
+    m.add_quarter_car(rb, mass=306.0, k=2e5, c=2e3, preload=0.0)
+    m.set_road(Road(x0=-1.0, dx=1e-3, z=z_profile), tread_nodes, mu=1.0)
+    m.set_initial_velocity((8.33, 0, 0), omega=(0, 8.33/0.36, 0), center=(0, 0, 0))
+    print(m.stable_dt())                              # dict of estimates
+    print(m.mass_scale(target_dt=2e-6))               # optional; dict of added mass
+    m.set_dt(None)                                    # None: safety * min estimate
+    h = m.run(20000, history_every=50)                # dict of 1-D arrays (this run)
+    st = m.get_state(); ...; m.set_state(st)          # bit-for-bit resume
+
+Classes
+-------
+``Material(density, C10, C20=0, C30=0, D1=None, bulk_to_shear=None, prony_g=(), prony_tau=(),
+alpha=0, beta=0, hourglass=0.1, bulk_q1=0.06, bulk_q2=1.5)``
+    Compressible Yeoh (PHYSICS §1.1, P 1) [Pa, Pa, Pa, 1/Pa; give D1 or K0/mu0 ratio
+    ``bulk_to_shear``]; Prony series on the deviatoric part (§1.2, P 2), g_i [-], tau_i [s];
+    Rayleigh alpha [1/s] (nodal force -alpha m v) and beta [s] (damping stress
+    S_d = beta (lam0 tr(Edot) I + 2 mu0 Edot), §1.3, P 5-6); hourglass coefficient kappa [-]
+    (stiffness form; kappa = 1 gives the exact pure-bending stiffness of a cube of
+    incompressible material, default 0.1 as LS-DYNA QM); linear/quadratic bulk viscosity
+    (LS-DYNA defaults 0.06 / 1.5, acts in compression only).
+
+``Amplitude``: ``Amplitude.constant()``, ``Amplitude.ramp(t_ramp, t_start=0)`` (linear),
+``Amplitude.smooth_ramp(t_ramp, t_start=0)`` (smooth step 10s^3-15s^4+6s^5, 0 -> 1),
+``Amplitude.table(t, a)`` (piecewise linear, held constant outside).
+
+``Road(x0, dx, z)``: polyline z(x) on a uniform grid [m], extruded along y; the road
+material is below the line.  Beyond the ends the end segments are extended as lines.
+
+``Model(nodes)`` builder methods (all return an integer id):
+  * ``add_material(Material) -> mat_id``
+  * ``add_hexes(conn (E,8), mat_id or (E,) ids) -> first element index``
+  * ``add_membranes(quads (M,4), E_c [Pa], A_c [m^2], s [m], density_area [kg/m^2],
+    direction=None | (3,) | (M,3) unit vector(s) in the reference config,
+    angle_deg=None | float | (M,) angle from the element local e1 = (X1-X0)/|X1-X0|
+    towards e2 = n x e1 (n = right-hand normal of the node order),
+    compression_factor=1.0 (stiffness multiplier when the cord strain is negative),
+    alpha=0.0 [1/s]) -> layer id``.  2x2 Gauss points (see membrane.py for why).
+  * ``fix(nodes, dofs="xyz") -> bc group``;  ``prescribe_velocity(nodes, dofs, value [m/s],
+    amplitude=None) -> bc group``.  Reactions of every bc group are in the history.
+  * ``add_nodal_force(nodes, force (3,) [N per node], amplitude=None)``
+  * ``add_pressure(faces (F,4), pressure [Pa], amplitude=None)``: follower pressure on the
+    current geometry, force = -p n dA with n the right-hand normal of the node order
+    (order faces so n points out of the material, into the pressurised cavity).
+  * ``set_gravity(g (3,) [m/s^2])``: on nodal (physical, not mass-scaled) mass, rigid
+    bodies and chassis.
+  * ``add_rigid_body(nodes, ref_point (3,), mass [kg], inertia (3,3) [kg m^2] about
+    ref_point, dofs={x,y,z,rx,ry,rz: "free" | "fixed" | ("velocity", value[, Amplitude])},
+    velocity=(3,), omega=(3,)) -> body id``.  Slave nodes move rigidly.  The body's
+    dynamics (and its prescribed dofs) are at the centre of mass of body + slave
+    nodes (for a rim with axisymmetric beads that is the axle).  Rotations are about the
+    global axes.  Reaction (force the rig applies to hold the prescribed dofs) recorded.
+  * ``add_quarter_car(body, mass [kg], k [N/m], c [N s/m], height=0.5 [m above the body],
+    preload=0.0 [N, spring compression at start], fixed=False) -> id``: 1-dof chassis
+    above the body's z, spring + dashpot in parallel, gravity on it.
+  * ``set_road(Road, nodes, mu=1.0, k_n=None [N/m per node], penalty_scale=0.1,
+    damping_ratio=0.1, k_t=None, search_radius=None [m])``: node-to-surface penalty
+    contact using the signed distance to the polyline in the x-z plane; k_n default
+    LS-DYNA SOFT=1 style 0.5*penalty_scale*m_i/dt^2; Coulomb friction with stick state.
+  * ``set_initial_velocity(v (3,) or (N,3), omega=None, center=None, nodes=None)``
+    (rigid bodies get the same field at their centre of mass).
+
+Model methods:
+  * ``build()`` (automatic on first use), ``stable_dt(safety=0.9, current=False) -> dict``
+    with ``dt`` (recommended), ``dt_hex``, ``dt_nodal``, ``dt_membrane_element``,
+    ``critical_element``, ``critical_node``.
+  * ``mass_scale(target_dt, safety=0.9) -> dict`` (``added_mass_kg``, ``added_fraction``,
+    ``by_group`` {"material i": kg, "membrane nodes": kg}, ``n_scaled``).  Before the first run.
+  * ``set_dt(dt=None, safety=0.9)``; attribute ``dt``.
+  * ``run(n_steps, history_every=100, chunk=2000, progress=None, energy_tol=0.05)``
+    -> dict of this run's history; ``run_until(t_end, ...)``; ``history`` (all runs).
+    Raises ``SolverBlowUp`` (step, time, worst node/element) on NaN/inf, inverted
+    element or an energy-balance error above ``energy_tol`` x largest energy.
+  * ``get_state() -> dict of numpy arrays`` / ``set_state(dict)``.
+  * ``element_stress(kind="cauchy"|"pk2") -> (E,3,3)``, ``deformation_gradient() -> (E,3,3)``,
+    ``positions``, ``velocities``, ``nodal_mass``, ``energies() -> dict``.
+  * ``num_threads`` (numba threads; results are bit-identical for any thread count).
+
+History channels (1-D float arrays, one row every ``history_every`` steps, values at the
+force-evaluation time t_n of that step):
+  ``time_s, step, dt_s``;
+  energies ``kinetic_j, internal_j, viscous_j, damping_j, friction_j, artificial_j,
+  contact_j, contact_damping_j, susp_spring_j, susp_damper_j, external_work_j, total_j,
+  balance_error_j`` and external-work parts ``w_pressure_j, w_gravity_j, w_loads_j,
+  w_reaction_j``, info ``bulk_viscosity_j`` (included in damping_j);
+  total_j = kinetic + internal + viscous + damping + friction + artificial + contact
+  + contact_damping + susp_spring + susp_damper - external_work (PHYSICS §3; the chassis
+  is part of the system, its gravity work is in w_gravity);
+  per rigid body b (``rb_`` alias for body 0): ``rb{b}_x, _y, _z`` (reference point),
+  ``_vx, _vy, _vz, _angle_x/_y/_z`` (integrated rotation, rad), ``_omega_x/_y/_z``,
+  ``_fx, _fy, _fz, _mx, _my, _mz`` (reaction of the rig on the body; for travel in +x,
+  ``rb_fx`` > 0 resists motion = spindle Fx);
+  per quarter car q (``chassis_`` alias for 0): ``chassis{q}_z, chassis{q}_vz,
+  susp{q}_force`` (spring+damper compression force, positive pushes the body down
+  = spindle Fz) - alias ``susp_force``;
+  contact: ``contact_fx, contact_fy, contact_fz, contact_n_active``;
+  per bc group g: ``bc{g}_fx, bc{g}_fy, bc{g}_fz`` (reaction force sum).
+
+Modules: hex8 (shape gradients, hourglass vectors, element kernel), constitutive (Yeoh,
+Prony, damping on tuples), membrane, contact, rigid, timestep, assembly (CSR gather),
+loads (amplitudes, pressure), integrator (node update + step loop), model (builder),
+verify (verification cases, ``run_cases``/``format_table``), bench (``run_bench``).
+"""
+
+
+
+def _numba_cache_guard():
+    """numba's on-disk cache only checks the file of the cached function itself, so a
+    kernel compiled into ``advance`` from another module would go stale silently (and may
+    crash).  Hash the kernel modules; if they changed, drop this package's cache files."""
+    import hashlib
+    import pathlib
+    here = pathlib.Path(__file__).parent
+    h = hashlib.sha256()
+    kernels = ("constitutive", "hex8", "membrane", "loads", "contact", "rigid", "assembly",
+               "integrator")
+    for f in sorted(here / (k + ".py") for k in kernels):
+        h.update(f.name.encode())
+        h.update(f.read_bytes())
+    digest = h.hexdigest()
+    cache = here / "__pycache__"
+    stamp = cache / "tirerr_solver_sources.sha256"
+    try:
+        if stamp.exists() and stamp.read_text() == digest:
+            return
+        cache.mkdir(exist_ok=True)
+        for f in list(cache.glob("*.nbi")) + list(cache.glob("*.nbc")):
+            f.unlink(missing_ok=True)
+        stamp.write_text(digest)
+    except OSError:  # read-only install: numba falls back to its own rules
+        pass
+
+
+_numba_cache_guard()
+
+from .model import Model, Material, Amplitude, Road, SolverBlowUp  # noqa: E402,F401
+
+__all__ = ["Model", "Material", "Amplitude", "Road", "SolverBlowUp"]

@@ -1,0 +1,169 @@
+"""Unit tests of the solver kernels against independent calculations."""
+
+import math
+
+import numba
+import numpy as np
+import pytest
+
+from tirerr_cli.solver import Amplitude, Material, Model, Road, SolverBlowUp
+from tirerr_cli.solver.constitutive import det9, ftf, yeoh_pk2
+from tirerr_cli.solver.contact import signed_distance
+from tirerr_cli.solver.loads import _face_force, face_forces_np
+from tirerr_cli.solver.meshes import box_mesh, select
+
+MAT = dict(density=1100.0, C10=0.5e6, C20=-0.02e6, C30=0.003e6, bulk_to_shear=20.0)
+
+
+def _energy(C, p):
+    J = math.sqrt(np.linalg.det(C))
+    d = J ** (-2 / 3) * np.trace(C) - 3
+    return p["C10"] * d + p["C20"] * d ** 2 + p["C30"] * d ** 3 + 0.5 * p["K0"] * (J - 1) ** 2
+
+
+def test_yeoh_stress_is_twice_energy_derivative():
+    """S = 2 dU/dC by central finite differences of the energy (independent of the
+    closed form used by the kernel)."""
+    p = dict(C10=0.5e6, C20=-0.02e6, C30=0.003e6, K0=20e6)
+    F = np.array([[1.3, 0.2, -0.1], [0.05, 0.9, 0.15], [0.0, -0.1, 1.1]])
+    C = F.T @ F
+    Svol, Sdev, Ud, Uv = yeoh_pk2(ftf(tuple(F.ravel())), det9(tuple(F.ravel())),
+                                  p["C10"], p["C20"], p["C30"], p["K0"])
+    S = np.array(Svol) + np.array(Sdev)
+    Sm = np.array([[S[0], S[3], S[5]], [S[3], S[1], S[4]], [S[5], S[4], S[2]]])
+    h = 1e-6
+    Sfd = np.zeros((3, 3))
+    for i in range(3):
+        for j in range(3):
+            dC = np.zeros((3, 3))
+            dC[i, j] += h / 2
+            dC[j, i] += h / 2
+            Sfd[i, j] = 2 * (_energy(C + dC, p) - _energy(C - dC, p)) / (2 * h)
+    assert np.allclose(Sm, Sfd, rtol=1e-6, atol=1e-3 * np.abs(Sfd).max() * 1e-3)
+    assert math.isclose(Ud + Uv, _energy(C, p), rel_tol=1e-12)
+
+
+def _one_hex_model(**mat):
+    X, conn = box_mesh(1, 1, 1, 0.01, 0.02, 0.015)
+    X = X + 0.001 * np.random.default_rng(3).standard_normal(X.shape)   # distorted
+    m = Model(X)
+    m.add_hexes(conn, m.add_material(Material(**{**MAT, "hourglass": 0.3, **mat})))
+    return m, X
+
+
+def test_hourglass_and_stress_vanish_for_rigid_motion_and_hourglass_orthogonality():
+    """Internal forces are zero after an arbitrary rigid motion of a distorted element, and
+    the hourglass energy is zero for any homogeneous deformation x = A X + c."""
+    m, X = _one_hex_model()
+    th = 1.1
+    R = np.array([[math.cos(th), 0, math.sin(th)], [0, 1, 0], [-math.sin(th), 0, math.cos(th)]])
+    A = np.array([[1.2, 0.3, 0.0], [-0.1, 0.8, 0.2], [0.1, 0.0, 1.1]])
+    for T, expect_zero_force in ((R, True), (A, False)):
+        mm, _ = _one_hex_model()
+        mm.set_initial_positions(X @ T.T + np.array([0.3, -0.2, 0.1]))
+        mm.set_dt(1e-9)
+        h = mm.run(1, history_every=1, energy_tol=0)
+        assert abs(h["artificial_j"][0]) < 1e-20
+        if expect_zero_force:
+            assert np.max(np.abs(mm._ST.fn)) < 1e-6
+            assert abs(h["internal_j"][0]) < 1e-12
+
+
+def test_pressure_closed_form_matches_gauss():
+    X = np.array([[0, 0, 0], [1.0, 0.1, 0.05], [1.2, 1.1, 0.3], [-0.1, 0.9, -0.1]])
+    f = np.array(_face_force(X, 0, np.array([[0, 1, 2, 3]]), 2.5, X, X, X, 0.0)).reshape(4, 3)
+    assert np.allclose(f, face_forces_np(X, [0, 1, 2, 3], 2.5), rtol=1e-12, atol=1e-14)
+
+
+def test_signed_distance_cleat_face_pushes_horizontally():
+    dx = 0.001
+    z = np.zeros(61)
+    z[30:56] = 0.02                       # 25 mm wide, 20 mm high cleat, steep faces
+    x0 = 0.0
+    # point just inside the rising face, half way up
+    d, nx, nz = signed_distance(0.0298, 0.01, x0, dx, z, 8)
+    assert d < 0 and nx < -0.9 and abs(nz) < 0.2
+    # far above: positive, vertical normal
+    d, nx, nz = signed_distance(0.045, 0.03, x0, dx, z, 8)
+    assert math.isclose(d, 0.01, rel_tol=1e-12) and math.isclose(nz, 1.0)
+    # inside the top surface: vertical push
+    d, nx, nz = signed_distance(0.045, 0.019, x0, dx, z, 8)
+    assert math.isclose(d, -0.001, rel_tol=1e-9) and nz > 0.999
+
+
+def _small_dynamic_model():
+    X, conn = box_mesh(4, 3, 2, 0.04, 0.03, 0.02)
+    m = Model(X)
+    m.add_hexes(conn, m.add_material(Material(**MAT, prony_g=(0.2, 0.1), prony_tau=(1e-4, 1e-3),
+                                              beta=1e-7, alpha=5.0)))
+    m.set_road(Road(-0.1, 0.002, 0.002 * np.sin(np.arange(200) * 0.3)), select(X, 2, 0.0),
+               mu=0.8)
+    m.set_gravity((0, 0, -9.81))
+    m.set_initial_velocity((0.5, 0.0, -0.2), omega=(0, 3.0, 0), center=(0.02, 0.015, 0.01))
+    m.add_pressure([[4 + 5 * 3 + 0, 4, 9, 4 + 5 * 3 + 5]], 0.0)
+    m.set_dt(None)
+    return m
+
+
+def test_bit_identical_for_any_thread_count():
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("needs 2 threads")
+    out = []
+    for nt in (1, 2):
+        numba.set_num_threads(nt)
+        m = _small_dynamic_model()
+        h = m.run(300, history_every=50)
+        out.append((m.positions.copy(), m.velocities.copy(), h["total_j"].copy(),
+                    h["contact_fz"].copy()))
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    for a, b in zip(*out):
+        assert np.array_equal(a, b)
+
+
+def test_checkpoint_resume_is_bit_for_bit():
+    a = _small_dynamic_model()
+    a.run(400, history_every=100)
+    b = _small_dynamic_model()
+    b.run(200, history_every=100)
+    st = {k: v.copy() for k, v in b.get_state().items()}
+    c = _small_dynamic_model()
+    c.set_state(st)
+    c.run(200, history_every=100)
+    assert np.array_equal(a.positions, c.positions)
+    assert np.array_equal(a._ST.H, c._ST.H)
+    assert np.array_equal(a._ST.ut, c._ST.ut)
+    assert np.array_equal(a.history["total_j"][-1:], c.history["total_j"][-1:])
+
+
+def test_blow_up_guard_names_step():
+    X, conn = box_mesh(3, 3, 3, 0.03, 0.03, 0.03)
+    m = Model(X)
+    m.add_hexes(conn, m.add_material(Material(**MAT, bulk_q1=0.0, bulk_q2=0.0)))
+    m.set_initial_velocity(1e-3 * np.random.default_rng(0).standard_normal((len(X), 3)))
+    m.set_dt(3.0 * m.stable_dt()["dt"])
+    with pytest.raises(SolverBlowUp) as ei:
+        m.run(5000, history_every=100)
+    assert ei.value.step is not None and ei.value.step < 5000
+    assert "step" in str(ei.value) and "node" in str(ei.value)
+
+
+def test_mass_scaling_reaches_target_and_reports():
+    X, conn = box_mesh(4, 4, 2, 0.04, 0.04, 0.01)
+    m = Model(X)
+    m.add_hexes(conn, m.add_material(Material(**MAT)))
+    q = np.array([[20 + 0, 20 + 1, 20 + 6, 20 + 5]]) + 0
+    m.add_membranes(np.array([[0, 1, 6, 5], [1, 2, 7, 6]]) + 2 * 25, 200e9, 0.2e-6, 1e-3, 1.5,
+                    angle_deg=30.0)
+    est0 = m.stable_dt()
+    target = 3.0 * est0["dt"]
+    rep = m.mass_scale(target)
+    assert rep["added_mass_kg"] > 0 and rep["added_fraction"] > 0
+    assert set(rep["by_group"]) >= {"material 0", "membrane nodes"}
+    est1 = m.stable_dt()
+    assert est1["dt"] >= 0.97 * target
+    assert m.dt == target
+
+
+def test_smooth_ramp_amplitude():
+    a = Amplitude.smooth_ramp(2.0, t_start=1.0)
+    assert a(0.5) == 0.0 and a(3.5) == 1.0 and math.isclose(a(2.0), 0.5)

@@ -1,0 +1,200 @@
+"""Node-to-surface penalty contact with a rigid road z(x) extruded along y (PHYSICS §3 "Road").
+
+The gap is the SIGNED DISTANCE from the node to the polyline in the x-z plane (closest
+point, not a vertical gap), so the vertical face of a cleat pushes back horizontally.
+The segment under the node is found by index from x on the uniform grid and the
+``m_search`` neighbouring segments on each side are examined (O(1) per node).
+
+Normal: F_n = k_n (-g) - c_n v.n (c_n = 2 zeta sqrt(k_n m_i)), clamped >= 0 (no adhesion).
+Friction: Coulomb with a stick state: an elastic tangential spring k_t stores the
+tangential displacement u_t per node (rotated into the current tangent plane), trial
+u_t + dx_t, return mapping to |F_t| = mu F_n when the trial force exceeds it; friction
+dissipation increment mu F_n |u_trial - u_t|.  When the node leaves, the elastic stick
+energy is released into friction dissipation.
+
+Energies per chunk: stored penalty energy (state: 1/2 k_n g^2 + 1/2 k_t |u_t|^2),
+friction and contact-damping dissipation increments, work done on the nodes (trapezoid,
+diagnostic), total contact force and number of active nodes.
+"""
+
+import math
+
+from numba import njit, prange
+
+from .constitutive import JIT
+
+CP_E, CP_FD, CP_CD, CP_W, CP_FX, CP_FY, CP_FZ, CP_N = range(8)
+N_CP = 8
+
+
+@njit(**JIT)
+def signed_distance(px, pz, x0, dx, z, m_search):
+    """Signed distance of (px, pz) to the polyline z(x) (positive above / outside), and the
+    unit direction (nx, nz) that pushes a penetrating point out (the outward normal)."""
+    nseg = z.shape[0] - 1
+    k0 = int(math.floor((px - x0) / dx))
+    best = 1e300
+    bx = 0.0
+    bz = 0.0
+    bt = 0.0
+    bk = -1
+    for k in range(k0 - m_search, k0 + m_search + 1):
+        if k < 0 or k >= nseg:
+            continue
+        ax = x0 + k * dx
+        az = z[k]
+        tx = dx
+        tz = z[k + 1] - az
+        t = ((px - ax) * tx + (pz - az) * tz) / (tx * tx + tz * tz)
+        if t < 0.0 and k > 0:
+            t = 0.0
+        if t > 1.0 and k < nseg - 1:
+            t = 1.0
+        cx = ax + t * tx
+        cz = az + t * tz
+        d2 = (px - cx) ** 2 + (pz - cz) ** 2
+        if d2 < best:
+            best = d2
+            bx = cx
+            bz = cz
+            bt = t
+            bk = k
+    if bk < 0:
+        # node outside the examined window (beyond the road ends): extend the end segment
+        k = 0 if k0 < 0 else nseg - 1
+        ax = x0 + k * dx
+        az = z[k]
+        tx = dx
+        tz = z[k + 1] - az
+        t = ((px - ax) * tx + (pz - az) * tz) / (tx * tx + tz * tz)
+        bx = ax + t * tx
+        bz = az + t * tz
+        bt = 0.5
+        bk = k
+        best = (px - bx) ** 2 + (pz - bz) ** 2
+    # normal of the closest feature: segment normal, or the pseudo-normal at a vertex
+    k = bk
+    tz = z[k + 1] - z[k]
+    L = math.sqrt(dx * dx + tz * tz)
+    nx = -tz / L
+    nz = dx / L
+    if bt <= 0.0 and k > 0:
+        tz2 = z[k] - z[k - 1]
+        L2 = math.sqrt(dx * dx + tz2 * tz2)
+        nx = nx - tz2 / L2
+        nz = nz + dx / L2
+    elif bt >= 1.0 and k < nseg - 1:
+        tz2 = z[k + 2] - z[k + 1]
+        L2 = math.sqrt(dx * dx + tz2 * tz2)
+        nx = nx - tz2 / L2
+        nz = nz + dx / L2
+    ln = math.sqrt(nx * nx + nz * nz)
+    nx /= ln
+    nz /= ln
+    d = math.sqrt(best)
+    s = (px - bx) * nx + (pz - bz) * nz
+    if s < 0.0:
+        d = -d
+        if -d > 1e-14:
+            # push direction: from the point to its closest surface point
+            nx = (bx - px) / (-d)
+            nz = (bz - pz) / (-d)
+    return d, nx, nz
+
+
+@njit(parallel=True, **JIT)
+def contact_forces(x, v, cnodes, ckn, ccn, ckt, mu, x0, dx, z, m_search, dt_prev,
+                   ut, fold, gap, chunk_lo, chunk_hi, fext, partial):
+    """Contact forces at x^n (damping and slip increments from v^{n-1/2}) added to fext."""
+    for c in prange(chunk_lo.shape[0]):
+        ce = 0.0
+        fd = 0.0
+        cd = 0.0
+        wc = 0.0
+        sfx = 0.0
+        sfy = 0.0
+        sfz = 0.0
+        nact = 0.0
+        for j in range(chunk_lo[c], chunk_hi[c]):
+            i = cnodes[j]
+            vx = v[i, 0]
+            vy = v[i, 1]
+            vz = v[i, 2]
+            # work of last step's force over the last increment (trapezoid, 1st half)
+            wc += 0.5 * dt_prev * (fold[j, 0] * vx + fold[j, 1] * vy + fold[j, 2] * vz)
+            g, nx, nz = signed_distance(x[i, 0], x[i, 2], x0, dx, z, m_search)
+            gap[j] = g
+            fx = 0.0
+            fy = 0.0
+            fz = 0.0
+            if g < 0.0:
+                k = ckn[j]
+                vn = vx * nx + vz * nz
+                fel = -k * g
+                fn = fel - ccn[j] * vn
+                if fn < 0.0:
+                    fn = 0.0
+                cd += (fn - fel) * (-vn) * dt_prev
+                ce += 0.5 * k * g * g
+                # stick state: rotate u_t into the tangent plane, keep its length
+                ux = ut[j, 0]
+                uy = ut[j, 1]
+                uz = ut[j, 2]
+                l0 = math.sqrt(ux * ux + uy * uy + uz * uz)
+                un = ux * nx + uz * nz
+                ux -= un * nx
+                uz -= un * nz
+                l1 = math.sqrt(ux * ux + uy * uy + uz * uz)
+                if l1 > 0.0:
+                    r = l0 / l1
+                    ux *= r
+                    uy *= r
+                    uz *= r
+                dxn = (vx * nx + vz * nz) * dt_prev
+                ux += vx * dt_prev - dxn * nx
+                uy += vy * dt_prev
+                uz += vz * dt_prev - dxn * nz
+                kt = ckt[j]
+                lt = math.sqrt(ux * ux + uy * uy + uz * uz)
+                flim = mu * fn
+                if kt * lt > flim:
+                    us = flim / kt
+                    fd += flim * (lt - us)
+                    r = us / lt
+                    ux *= r
+                    uy *= r
+                    uz *= r
+                ce += 0.5 * kt * (ux * ux + uy * uy + uz * uz)
+                ut[j, 0] = ux
+                ut[j, 1] = uy
+                ut[j, 2] = uz
+                fx = fn * nx - kt * ux
+                fy = -kt * uy
+                fz = fn * nz - kt * uz
+                nact += 1.0
+            else:
+                ux = ut[j, 0]
+                uy = ut[j, 1]
+                uz = ut[j, 2]
+                fd += 0.5 * ckt[j] * (ux * ux + uy * uy + uz * uz)
+                ut[j, 0] = 0.0
+                ut[j, 1] = 0.0
+                ut[j, 2] = 0.0
+            wc += 0.5 * dt_prev * (fx * vx + fy * vy + fz * vz)
+            fold[j, 0] = fx
+            fold[j, 1] = fy
+            fold[j, 2] = fz
+            fext[i, 0] += fx
+            fext[i, 1] += fy
+            fext[i, 2] += fz
+            sfx += fx
+            sfy += fy
+            sfz += fz
+        partial[c, CP_E] = ce
+        partial[c, CP_FD] = fd
+        partial[c, CP_CD] = cd
+        partial[c, CP_W] = wc
+        partial[c, CP_FX] = sfx
+        partial[c, CP_FY] = sfy
+        partial[c, CP_FZ] = sfz
+        partial[c, CP_N] = nact
