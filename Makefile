@@ -6,6 +6,7 @@ STAMP   := $(VENV)/.installed
 CONFIG  ?= configs/quickstart.yaml
 SPEEDS  ?= 30 60 90
 SURFACES ?= smooth_runway rough_runway
+SWEEP_BASE ?= configs/quickstart.yaml
 PYTEST_ARGS ?=
 
 .PHONY: test test-fast run bench lint clean verify sweep paper install
@@ -48,7 +49,7 @@ SWEEP_POINTS := $(foreach s,$(SPEEDS),$(foreach r,$(SURFACES),sweep-$(s)-$(r)))
 sweep: $(SWEEP_POINTS)
 	$(BIN)/python -m tirerr_cli.post.sweep_collect runs/sweep
 $(SWEEP_POINTS): sweep-%: $(STAMP)
-	$(BIN)/tirerr run configs/paper/rough_runway_30.yaml \
+	$(BIN)/tirerr run $(SWEEP_BASE) \
 	  --set vehicle.speed_kmh=$(word 1,$(subst -, ,$*)) --set road.surface=$(word 2,$(subst -, ,$*)) \
 	  --set name=$(word 2,$(subst -, ,$*))_$(word 1,$(subst -, ,$*)) --out runs/sweep/$*
 

@@ -1,0 +1,13 @@
+# Validation case of the paper (P Figs 4-6): a 25 mm wide, 25 mm high cleat at 30 km/h and
+# 200 kPa. Compare the vertical and longitudinal spindle force histories between heights.
+extends: quickstart.yaml
+name: cleat_25mm
+tyre: {inflation_kpa: 200}
+vehicle: {speed_kmh: 30}
+road:
+  profile: cleat
+  cleat: {width_mm: 25, height_mm: 25, corner_radius_mm: 2}
+  flat_length_m: 0.6
+  transition_length_m: 0.0
+  calc_revolutions: 1
+  run_out_m: 0.0

@@ -1,0 +1,5 @@
+# The paper's case: smooth runway at 90 km/h (P Figs 17-18), 235/60 R18 at 200 kPa, 3000 N.
+extends: ../paper_base.yaml
+name: smooth_runway_90
+vehicle: {speed_kmh: 90}
+road: {surface: smooth_runway}

@@ -1,0 +1,24 @@
+# Paper-fidelity base (configs/paper/*.yaml extend this). Fidelity chosen so that one case
+# (flat + transition + 3 revolutions at 30 km/h) runs in under 30 minutes on 2 cores: the
+# section is refined over the quick-start (2 layers through tread and sidewall, 8 mm target
+# size) and 90 sectors put 3-4 elements in the footprint; no mass scaling (added mass 0).
+extends: materials_default.yaml
+tyre:
+  size: 235/60R18
+  inflation_kpa: 200
+  mesh: {circumferential_elements: 90, tread_layers: 2, sidewall_layers: 2, target_size_mm: 8}
+vehicle:
+  speed_kmh: 30
+  chassis_mass_kg: 306
+  gravity_m_s2: 9.8
+  suspension: {stiffness_n_per_m: 30000, damping_ns_per_m: 1500}
+road:
+  profile: psd
+  surface: rough_runway
+  seed: 1
+  spacing_mm: 5
+  flat_length_m: 2.0
+  transition_length_m: 2.3
+  calc_revolutions: 3
+  run_out_m: 0.3
+contact: {friction: 1.0}

@@ -1,0 +1,38 @@
+"""Collect the run folders of `make sweep` (one `tirerr run` per make target) into
+summary.csv and the sweep report, as `tirerr sweep` does for its own grid.
+
+    python -m tirerr_cli.post.sweep_collect runs/sweep
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from .sweep import RESULT_KEYS, write_summary
+from .sweep_report import build_sweep_report
+
+KEYS = ["vehicle.speed_kmh", "road.surface"]
+
+
+def collect(root: Path) -> Path:
+    rows = []
+    for d in sorted(p for p in Path(root).iterdir() if p.is_dir() and p.name != "report"):
+        res_p = d / "results.json"
+        if not res_p.is_file():
+            rows.append({"vehicle.speed_kmh": None, "road.surface": d.name, **{k: None for k in RESULT_KEYS},
+                         "wall_s": None, "status": "failed: no results.json"})
+            continue
+        res = json.loads(res_p.read_text())
+        row = {"vehicle.speed_kmh": res["speed_kmh"], "road.surface": res["surface"]}
+        row.update({k: res.get(k) for k in RESULT_KEYS})
+        row.update(wall_s=None, status="ok")
+        rows.append(row)
+    path = write_summary(Path(root), KEYS, rows)
+    build_sweep_report(Path(root), KEYS, rows)
+    return path
+
+
+if __name__ == "__main__":
+    print(collect(Path(sys.argv[1] if len(sys.argv) > 1 else "runs/sweep")))
