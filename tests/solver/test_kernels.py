@@ -12,7 +12,7 @@ from tirerr_cli.solver.contact import signed_distance
 from tirerr_cli.solver.loads import _face_force, face_forces_np
 from tirerr_cli.solver.meshes import box_mesh, select
 
-MAT = dict(density=1100.0, C10=0.5e6, C20=-0.02e6, C30=0.003e6, bulk_to_shear=20.0)
+MAT = {"density": 1100.0, "C10": 0.5e6, "C20": -0.02e6, "C30": 0.003e6, "bulk_to_shear": 20.0}
 
 
 def _energy(C, p):
@@ -24,7 +24,7 @@ def _energy(C, p):
 def test_yeoh_stress_is_twice_energy_derivative():
     """S = 2 dU/dC by central finite differences of the energy (independent of the
     closed form used by the kernel)."""
-    p = dict(C10=0.5e6, C20=-0.02e6, C30=0.003e6, K0=20e6)
+    p = {"C10": 0.5e6, "C20": -0.02e6, "C30": 0.003e6, "K0": 20e6}
     F = np.array([[1.3, 0.2, -0.1], [0.05, 0.9, 0.15], [0.0, -0.1, 1.1]])
     C = F.T @ F
     Svol, Sdev, Ud, Uv = yeoh_pk2(ftf(tuple(F.ravel())), det9(tuple(F.ravel())),
@@ -54,7 +54,7 @@ def _one_hex_model(**mat):
 def test_hourglass_and_stress_vanish_for_rigid_motion_and_hourglass_orthogonality():
     """Internal forces are zero after an arbitrary rigid motion of a distorted element, and
     the hourglass energy is zero for any homogeneous deformation x = A X + c."""
-    m, X = _one_hex_model()
+    _m, X = _one_hex_model()
     th = 1.1
     R = np.array([[math.cos(th), 0, math.sin(th)], [0, 1, 0], [-math.sin(th), 0, math.cos(th)]])
     A = np.array([[1.2, 0.3, 0.0], [-0.1, 0.8, 0.2], [0.1, 0.0, 1.1]])
@@ -110,12 +110,10 @@ def test_bit_identical_for_any_thread_count():
         pytest.skip("needs 2 threads")
     out = []
     for nt in (1, 2):
-        numba.set_num_threads(nt)
         m = _small_dynamic_model()
-        h = m.run(300, history_every=50)
+        h = m.run(300, history_every=50, threads=nt)
         out.append((m.positions.copy(), m.velocities.copy(), h["total_j"].copy(),
                     h["contact_fz"].copy()))
-    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     for a, b in zip(*out):
         assert np.array_equal(a, b)
 
@@ -151,7 +149,6 @@ def test_mass_scaling_reaches_target_and_reports():
     X, conn = box_mesh(4, 4, 2, 0.04, 0.04, 0.01)
     m = Model(X)
     m.add_hexes(conn, m.add_material(Material(**MAT)))
-    q = np.array([[20 + 0, 20 + 1, 20 + 6, 20 + 5]]) + 0
     m.add_membranes(np.array([[0, 1, 6, 5], [1, 2, 7, 6]]) + 2 * 25, 200e9, 0.2e-6, 1e-3, 1.5,
                     angle_deg=30.0)
     est0 = m.stable_dt()

@@ -84,19 +84,33 @@ material is below the line.  Beyond the ends the end segments are extended as li
     contact using the signed distance to the polyline in the x-z plane; k_n default
     LS-DYNA SOFT=1 style 0.5*penalty_scale*m_i/dt^2; Coulomb friction with stick state.
   * ``set_initial_velocity(v (3,) or (N,3), omega=None, center=None, nodes=None)``
-    (rigid bodies get the same field at their centre of mass).
+    (rigid bodies get the same field at their centre of mass).  Initial velocities are
+    taken as v^{-1/2} (first step uses the full dt, so the energy balance is exact).
+  * ``set_initial_positions(x0 (N,3))``: start pre-deformed (pre-stressed) from x0 instead
+    of the stress-free reference; rigid-body offsets are taken from x0.
+  * ``add_history_nodes(nodes)``: adds channels ``node{i}_ux/_uy/_uz`` (u = x - X) and
+    ``node{i}_vx/_vy/_vz`` to the history.
 
 Model methods:
-  * ``build()`` (automatic on first use), ``stable_dt(safety=0.9, current=False) -> dict``
-    with ``dt`` (recommended), ``dt_hex``, ``dt_nodal``, ``dt_membrane_element``,
-    ``critical_element``, ``critical_node``.
+  * ``build()`` (automatic on first use), ``stable_dt(safety=0.9, current=False,
+    global_iterations=100) -> dict`` with ``dt`` (recommended = safety * min(dt_hex,
+    dt_global)), ``dt_hex`` (L_e/c_d per element, L_e = V/A_max, damping formula P 10),
+    ``dt_nodal`` (per-node sum of element stiffnesses over the ACTUAL nodal mass, info),
+    ``dt_global`` (power iteration on M^-1 K of the assembled model: catches free corners,
+    thin layers and cords sharing nodes with rubber), ``dt_membrane_element`` (isolated
+    cord element, info), ``critical_element``, ``critical_node``.  All values include
+    the safety factor.  ~2 force evaluations per iteration (7 s for 50k hexes here).
   * ``mass_scale(target_dt, safety=0.9) -> dict`` (``added_mass_kg``, ``added_fraction``,
     ``by_group`` {"material i": kg, "membrane nodes": kg}, ``n_scaled``).  Before the first run.
   * ``set_dt(dt=None, safety=0.9)``; attribute ``dt``.
-  * ``run(n_steps, history_every=100, chunk=2000, progress=None, energy_tol=0.05)``
-    -> dict of this run's history; ``run_until(t_end, ...)``; ``history`` (all runs).
-    Raises ``SolverBlowUp`` (step, time, worst node/element) on NaN/inf, inverted
-    element or an energy-balance error above ``energy_tol`` x largest energy.
+  * ``run(n_steps, history_every=100, chunk=2000, progress=None, energy_tol=0.05,
+    energy_floor=1e-9, check_after=200, dt_auto=False, threads=None)`` -> dict of this
+    run's history; ``run_until(t_end, ...)``; ``history`` (all runs, concatenated).
+    ``chunk`` steps run inside one @njit call; ``progress(model)`` is called between
+    chunks.  ``dt_auto`` re-estimates dt on the current geometry before each chunk (only
+    ever lowers it).  ``threads``: default all threads for >= 4000 elements, else 1.
+    Raises ``SolverBlowUp`` (.step, .time, .node, .element, .kind) on NaN/inf, an
+    inverted element, or |E_total - E_0| > energy_tol x largest energy.
   * ``get_state() -> dict of numpy arrays`` / ``set_state(dict)``.
   * ``element_stress(kind="cauchy"|"pk2") -> (E,3,3)``, ``deformation_gradient() -> (E,3,3)``,
     ``positions``, ``velocities``, ``nodal_mass``, ``energies() -> dict``.
@@ -118,9 +132,25 @@ force-evaluation time t_n of that step):
   ``rb_fx`` > 0 resists motion = spindle Fx);
   per quarter car q (``chassis_`` alias for 0): ``chassis{q}_z, chassis{q}_vz,
   susp{q}_force`` (spring+damper compression force, positive pushes the body down
-  = spindle Fz) - alias ``susp_force``;
+  = spindle Fz) - alias ``susp_force``; note ``rb_fz`` of a body whose z is fixed is the
+  rig force = suspension force + the body's own weight (it is 0 when z is free);
   contact: ``contact_fx, contact_fy, contact_fz, contact_n_active``;
   per bc group g: ``bc{g}_fx, bc{g}_fy, bc{g}_fz`` (reaction force sum).
+
+Rigid body reaction sign: ``rb_fx`` is the force the rig applies to the body along +x;
+travelling in +x, a rolling-resistance drag makes it positive ("positive = resisting
+motion", contract ``spindle_fx_n``).  Angles are integrated (unwrapped) w dt.
+Energy bookkeeping (PHYSICS §3): element stored energies are state functions at x^n,
+kinetic energy is 1/2 m v^{n-1/2}.v^{n+1/2}, external works are trapezoid sums, so the
+discrete balance is exact up to round-off for conservative systems (verified 1e-8).
+Prony dissipation uses the branch-rate formula sum H:H/(2 g mu0 tau); internal_j = elastic
++ branch stored = stress work - viscous.  beta / bulk-viscosity dissipation uses the
+rectangle rule on the step's strain rate (small, bounded error).
+
+Performance notes: elements are sorted by material (``hex_order`` maps back to user
+order; outputs are in user order); hex chunks of 128, node chunks of 512, fixed, so any
+thread count gives identical bits.  The numba cache is invalidated automatically when a
+kernel module changes (``_numba_cache_guard``); first compile ~35-60 s, later loads ~2 s.
 
 Modules: hex8 (shape gradients, hourglass vectors, element kernel), constitutive (Yeoh,
 Prony, damping on tuples), membrane, contact, rigid, timestep, assembly (CSR gather),
@@ -159,6 +189,6 @@ def _numba_cache_guard():
 
 _numba_cache_guard()
 
-from .model import Model, Material, Amplitude, Road, SolverBlowUp  # noqa: E402,F401
+from .model import Amplitude, Material, Model, Road, SolverBlowUp
 
-__all__ = ["Model", "Material", "Amplitude", "Road", "SolverBlowUp"]
+__all__ = ["Amplitude", "Material", "Model", "Road", "SolverBlowUp"]

@@ -44,7 +44,7 @@ def chunks(n, size, groups=None):
     ends = np.concatenate([bounds, [n]])
     lo, hi, gr = [], [], []
     for s, e in zip(starts, ends):
-        k = int(math.ceil((e - s) / size))
+        k = math.ceil((e - s) / size)
         cut = np.linspace(s, e, k + 1).round().astype(np.int64)
         lo.extend(cut[:-1])
         hi.extend(cut[1:])

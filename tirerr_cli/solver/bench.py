@@ -16,13 +16,13 @@ import time
 import numba
 import numpy as np
 
-from .hex8 import N_HP, hex_forces
+from .hex8 import hex_forces
 from .meshes import box_mesh, select
 from .model import Material, Model
 
 
 def _model(n_elements):
-    n = max(int(round(n_elements ** (1 / 3))), 2)
+    n = max(round(n_elements ** (1 / 3)), 2)
     L = 0.1
     X, conn = box_mesh(n, n, n, L, L, L)
     mat = Material(density=1100.0, C10=0.5e6, C20=-0.02e6, C30=0.003e6, bulk_to_shear=20.0,
@@ -43,10 +43,36 @@ def _model(n_elements):
     return m, n
 
 
-def run_bench(n_elements=50000, threads=2, n_kernel=20, n_steps=20):
-    """Returns a dict of timings; see the module docstring."""
+_COMPILE_SNIPPET = """
+import time, numpy as np
+t0 = time.perf_counter()
+from tirerr_cli.solver.bench import _model
+m, n = _model(8)
+m.set_dt(None)
+m.run(2, history_every=1)
+print(time.perf_counter() - t0)
+"""
+
+
+def measure_compile_s():
+    """Wall time of a tiny run in a fresh process with an EMPTY numba cache: the time to
+    compile every kernel (import and the tiny run itself are negligible)."""
+    import os
+    import subprocess
+    import sys
+    import tempfile
+    with tempfile.TemporaryDirectory() as d:
+        env = dict(os.environ, NUMBA_CACHE_DIR=d)
+        out = subprocess.run([sys.executable, "-c", _COMPILE_SNIPPET], env=env,
+                             capture_output=True, text=True, check=True)
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def run_bench(n_elements=50000, threads=2, n_kernel=20, n_steps=20, measure_compile=True):
+    """Returns a dict of timings; see the module docstring.  ``compile_s`` is measured in a
+    subprocess with an empty numba cache (set measure_compile=False to skip, ~1-2 min)."""
     t0 = time.perf_counter()
-    m, n = _model(n_elements)
+    m, _n = _model(n_elements)
     t1 = time.perf_counter()
     m.set_dt(None)                  # element + global (power-iteration) estimate
     t_dt = time.perf_counter() - t1
@@ -56,7 +82,8 @@ def run_bench(n_elements=50000, threads=2, n_kernel=20, n_steps=20):
     numba.set_num_threads(1)
     t0 = time.perf_counter()
     m.run(1, history_every=1)                  # compiles (or loads the cache)
-    compile_s = time.perf_counter() - t0
+    first_call_s = time.perf_counter() - t0
+    compile_s = measure_compile_s() if measure_compile else float("nan")
     MA, ST = m._MA, m._ST
 
     def kernel():
@@ -75,11 +102,12 @@ def run_bench(n_elements=50000, threads=2, n_kernel=20, n_steps=20):
     kernel()
     t_kernel = timed(lambda r: [kernel() for _ in range(r)], n_kernel)
     t_step1 = timed(lambda r: m.run(r, history_every=r, energy_tol=0.0), n_steps)
-    res = dict(n_elements=E, n_membranes=len(m._mconn), n_nodes=m.n_nodes,
-               threads=int(threads), compile_s=compile_s, build_s=t_build, dt_estimate_s=t_dt,
-               dt=m.dt,
-               kernel_ns_per_element_cycle=t_kernel / E * 1e9,
-               step_ns_per_element_cycle=t_step1 / E * 1e9)
+    res = {"n_elements": E, "n_membranes": len(m._mconn), "n_nodes": m.n_nodes,
+               "threads": int(threads), "compile_s": compile_s, "first_run_call_s": first_call_s,
+               "build_s": t_build, "dt_estimate_s": t_dt,
+               "dt": m.dt,
+               "kernel_ns_per_element_cycle": t_kernel / E * 1e9,
+               "step_ns_per_element_cycle": t_step1 / E * 1e9}
     nt = min(int(threads), nthreads_max)
     numba.set_num_threads(nt)
     kernel()
@@ -97,8 +125,9 @@ def run_bench(n_elements=50000, threads=2, n_kernel=20, n_steps=20):
                                         MA.node_ptr, MA.node_slot))
     res.update(memory_bytes_per_element=per_elem / E,
                memory_bytes_per_element_incl_nodes=(per_elem + node_bytes) / E,
-               note="machine shared with other jobs: speed-ups are noisy; compile_s is the "
-                    "first-call time (compile, or cache load when the numba cache is warm)")
+               note="machine shared with other jobs: timings and speed-ups are noisy; "
+                    "compile_s = all kernels compiled from an empty cache; build_s includes "
+                    "the stable-step estimate (dt_estimate_s)")
     numba.set_num_threads(nthreads_max)
     return res
 

@@ -11,7 +11,7 @@ import math
 import numpy as np
 from numba import njit
 
-JIT = dict(cache=True, fastmath=False, nogil=True)
+JIT = {"cache": True, "fastmath": False, "nogil": True}
 
 
 @njit(**JIT)

@@ -32,7 +32,7 @@ def signed_distance(px, pz, x0, dx, z, m_search):
     """Signed distance of (px, pz) to the polyline z(x) (positive above / outside), and the
     unit direction (nx, nz) that pushes a penetrating point out (the outward normal)."""
     nseg = z.shape[0] - 1
-    k0 = int(math.floor((px - x0) / dx))
+    k0 = int(math.floor((px - x0) / dx))  # noqa: RUF046 (explicit int64 in numba)
     best = 1e300
     bx = 0.0
     bz = 0.0
@@ -132,8 +132,7 @@ def contact_forces(x, v, cnodes, ckn, ccn, ckt, mu, x0, dx, z, m_search, dt_prev
                 vn = vx * nx + vz * nz
                 fel = -k * g
                 fn = fel - ccn[j] * vn
-                if fn < 0.0:
-                    fn = 0.0
+                fn = max(fn, 0.0)
                 cd += (fn - fel) * (-vn) * dt_prev
                 ce += 0.5 * k * g * g
                 # stick state: rotate u_t into the tangent plane, keep its length

@@ -30,9 +30,19 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .constitutive import (JIT, beta_damping_stress, bulk_viscosity_pressure, ddot6, det9,
-                           f_times_sym, ftf, inv_sym, prony_coeffs, sym_atb, yeoh_pk2,
-                           yeoh_pk2_full)
+from .constitutive import (
+    JIT,
+    beta_damping_stress,
+    bulk_viscosity_pressure,
+    ddot6,
+    det9,
+    f_times_sym,
+    ftf,
+    prony_coeffs,
+    sym_atb,
+    yeoh_pk2,
+    yeoh_pk2_full,
+)
 
 # VTK_HEXAHEDRON natural coordinates of the nodes
 XI = np.array([[-1, -1, -1], [1, -1, -1], [1, 1, -1], [-1, 1, -1],
@@ -96,8 +106,8 @@ def reference_data(X, conn):
         fa[:, k] = 0.5 * np.linalg.norm(np.cross(d1, d2), axis=1)
     lchar = vol / fa.max(axis=1)
     gradsq = np.einsum("eai,eai->e", dN, dN)
-    return dict(dN=np.ascontiguousarray(dN), V0=V0, hX=np.ascontiguousarray(hX), vol=vol,
-                mass_w=mass_w, lchar=lchar, gradsq=gradsq)
+    return {"dN": np.ascontiguousarray(dN), "V0": V0, "hX": np.ascontiguousarray(hX), "vol": vol,
+                "mass_w": mass_w, "lchar": lchar, "gradsq": gradsq}
 
 
 @njit(**JIT)
@@ -119,8 +129,7 @@ def char_length_current(x, conn, e):
         cy = d1z * d2x - d1x * d2z
         cz = d1x * d2y - d1y * d2x
         a = 0.5 * math.sqrt(cx * cx + cy * cy + cz * cz)
-        if a > amax:
-            amax = a
+        amax = max(amax, a)
     # volume by the one-point rule on the current coordinates (adequate for a time step)
     j11 = 0.0
     j12 = 0.0

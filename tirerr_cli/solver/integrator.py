@@ -13,35 +13,45 @@ Step n (state x^n, v^{n-1/2}, t^n):
 
 from collections import namedtuple
 
-import numpy as np
 from numba import njit
 
-from .assembly import (N_NP, NP_DA, NP_DA_L, NP_KE, NP_WG, NP_WG_L, NP_WR, NP_WR_L, gather,
-                       node_update)
+from .assembly import (
+    N_NP,
+    NP_DA,
+    NP_DA_L,
+    NP_KE,
+    NP_WG,
+    NP_WG_L,
+    NP_WR,
+    NP_WR_L,
+    gather,
+    node_update,
+)
 from .constitutive import JIT
-from .contact import (CP_CD, CP_E, CP_FD, CP_FX, CP_FY, CP_FZ, CP_N, CP_W, contact_forces)
+from .contact import CP_CD, CP_E, CP_FD, CP_FX, CP_FY, CP_FZ, CP_N, CP_W, contact_forces
 from .hex8 import HP_AE, HP_BULK, HP_DAMP, HP_EL, HP_VD, HP_WPRONY, hex_forces
 from .loads import amp_eval, pressure_forces
 from .membrane import MP_EL, membrane_forces
-from .rigid import (N_RO, N_QO, RP_DA, RP_DA_L, RP_KE, RP_SD, RP_SD_L, RP_SE, RP_WG, RP_WG_L,
-                    RP_WR, RP_WR_L, rigid_update)
+from .rigid import (
+    N_QO,
+    N_RO,
+    RP_DA,
+    RP_DA_L,
+    RP_KE,
+    RP_SD,
+    RP_SD_L,
+    RP_SE,
+    RP_WG,
+    RP_WG_L,
+    RP_WR,
+    RP_WR_L,
+    rigid_update,
+)
 
-MODEL_FIELDS = (
-    "conn dN V0 hX khg h_lo h_hi h_mat matp prony_g prony_tau "
-    "mconn md mw mlayer lay_k lay_cf m_lo m_hi "
-    "faces fp famp p_lo p_hi "
-    "node_ptr node_slot n_lo n_hi m mphys am grav node_rb "
-    "bc_code bc_val bc_amp bc_group load_node load_f load_amp "
-    "akind apar aoff atab_t atab_a "
-    "cnodes ckn ccn ckt c_lo c_hi road_z "
-    "rb_ptr rb_nodes rb_d rb_mass rb_mown rb_I0 rb_Iown rb_dref rb_code rb_val rb_amp "
-    "qc_body qc_mass qc_k qc_c qc_L0 qc_fixed fpar ipar probe probe_X").split()
-STATE_FIELDS = (
-    "x v H S0old ut fold gap rb_xc rb_vc rb_R rb_w rb_ang rb_vref rb_out qc_z qc_v qc_out "
-    "scal acc en slots fn hp mp pp cp rp npart react minJ minJ_e bad_node ctot creact").split()
+MODEL_FIELDS = ["conn", "dN", "V0", "hX", "khg", "h_lo", "h_hi", "h_mat", "matp", "prony_g", "prony_tau", "mconn", "md", "mw", "mlayer", "lay_k", "lay_cf", "m_lo", "m_hi", "faces", "fp", "famp", "p_lo", "p_hi", "node_ptr", "node_slot", "n_lo", "n_hi", "m", "mphys", "am", "grav", "node_rb", "bc_code", "bc_val", "bc_amp", "bc_group", "load_node", "load_f", "load_amp", "akind", "apar", "aoff", "atab_t", "atab_a", "cnodes", "ckn", "ccn", "ckt", "c_lo", "c_hi", "road_z", "rb_ptr", "rb_nodes", "rb_d", "rb_mass", "rb_mown", "rb_I0", "rb_Iown", "rb_dref", "rb_code", "rb_val", "rb_amp", "qc_body", "qc_mass", "qc_k", "qc_c", "qc_L0", "qc_fixed", "fpar", "ipar", "probe", "probe_X"]
+STATE_FIELDS = ["x", "v", "H", "S0old", "ut", "fold", "gap", "rb_xc", "rb_vc", "rb_R", "rb_w", "rb_ang", "rb_vref", "rb_out", "qc_z", "qc_v", "qc_out", "scal", "acc", "en", "slots", "fn", "hp", "mp", "pp", "cp", "rp", "npart", "react", "minJ", "minJ_e", "bad_node", "ctot", "creact"]
 # the part of the state that is serialised (the rest is scratch recomputed every step)
-PERSISTENT = ("x v H S0old ut fold gap rb_xc rb_vc rb_R rb_w rb_ang rb_vref rb_out qc_z qc_v "
-              "qc_out scal acc en ctot creact").split()
+PERSISTENT = ["x", "v", "H", "S0old", "ut", "fold", "gap", "rb_xc", "rb_vc", "rb_R", "rb_w", "rb_ang", "rb_vref", "rb_out", "qc_z", "qc_v", "qc_out", "scal", "acc", "en", "ctot", "creact"]
 
 ModelArrays = namedtuple("ModelArrays", MODEL_FIELDS)
 StateArrays = namedtuple("StateArrays", STATE_FIELDS)
@@ -56,10 +66,7 @@ N_SC = 8
 (A_WPRONY, A_VD, A_DAMP, A_BULK, A_FD, A_CD, A_WC, A_WP, A_WG, A_WL, A_WR, A_SD, A_DA) = range(13)
 N_ACC = 13
 # en (reported energies) slots; names in ENERGY_NAMES
-ENERGY_NAMES = ("kinetic_j internal_j viscous_j damping_j friction_j artificial_j contact_j "
-                "contact_damping_j susp_spring_j susp_damper_j external_work_j total_j "
-                "balance_error_j w_pressure_j w_gravity_j w_loads_j w_reaction_j "
-                "bulk_viscosity_j w_contact_j elastic_j").split()
+ENERGY_NAMES = ["kinetic_j", "internal_j", "viscous_j", "damping_j", "friction_j", "artificial_j", "contact_j", "contact_damping_j", "susp_spring_j", "susp_damper_j", "external_work_j", "total_j", "balance_error_j", "w_pressure_j", "w_gravity_j", "w_loads_j", "w_reaction_j", "bulk_viscosity_j", "w_contact_j", "elastic_j"]
 (E_KE, E_IE, E_VD, E_DD, E_FD, E_AE, E_CE, E_CD, E_SE, E_SD, E_WK, E_TOT, E_ERR, E_WP, E_WG,
  E_WL, E_WR, E_BV, E_WC, E_EL) = range(20)
 N_EN = 20
@@ -193,8 +200,7 @@ def step(M, S):
     big = sc[SC_ESCALE]
     for k in (E_KE, E_IE, E_VD, E_DD, E_FD, E_AE, E_CE, E_CD, E_SE, E_SD, E_WK):
         a = abs(en[k])
-        if a > big:
-            big = a
+        big = max(big, a)
     sc[SC_ESCALE] = big
     sc[SC_T] = t + dt
     sc[SC_DTPREV] = dt

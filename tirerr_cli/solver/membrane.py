@@ -82,7 +82,7 @@ def reference_data(X, quads, direction=None, angle_deg=None):
         d[:, k, :] = (j22[:, None] * dN[None, :, 0] - j12[:, None] * dN[None, :, 1]) / det[:, None]
         w[:, k] = det
         mw += det[:, None] * N[None, :]
-    return dict(d=d, w=w, mass_w=mw, a0=a0, area=w.sum(1))
+    return {"d": d, "w": w, "mass_w": mw, "a0": a0, "area": w.sum(1)}
 
 
 @njit(parallel=True, **JIT)

@@ -5,21 +5,48 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import numpy as np
 import numba
+import numpy as np
 
-from . import hex8, membrane
+from . import hex8, membrane, timestep
 from .assembly import N_NP, build_csr, chunks
 from .contact import N_CP
-from .hex8 import (M_ALPHA, M_BETA, M_C10, M_C20, M_C30, M_CD, M_HG, M_K0, M_LAM0, M_MU0, M_Q1,
-                   M_Q2, M_RHO, M_SUMG, N_HP, N_MATPAR)
-from .integrator import (A_WPRONY, ENERGY_NAMES, FP_DX, FP_MU, FP_X0, IP_MSEARCH, IP_MSLOT0,
-                         IP_NGROUPS, IP_PSLOT0, MODEL_FIELDS, N_ACC, N_EN, N_SC, PERSISTENT,
-                         SC_DT, STATE_FIELDS, STATUS_ENERGY, STATUS_INVERTED, STATUS_NAN,
-                         ModelArrays, StateArrays, advance)
+from .hex8 import (
+    M_ALPHA,
+    M_BETA,
+    M_C10,
+    M_C20,
+    M_C30,
+    M_CD,
+    M_HG,
+    M_K0,
+    M_LAM0,
+    M_MU0,
+    M_Q1,
+    M_Q2,
+    M_RHO,
+    M_SUMG,
+    N_HP,
+    N_MATPAR,
+)
+from .integrator import (
+    ENERGY_NAMES,
+    MODEL_FIELDS,
+    N_ACC,
+    N_EN,
+    N_SC,
+    PERSISTENT,
+    SC_DT,
+    STATE_FIELDS,
+    STATUS_ENERGY,
+    STATUS_INVERTED,
+    STATUS_NAN,
+    ModelArrays,
+    StateArrays,
+    advance,
+)
 from .membrane import N_MP
 from .rigid import N_QO, N_RO, N_RP
-from . import timestep
 
 HEX_CHUNK = 128
 MEM_CHUNK = 256
@@ -188,7 +215,7 @@ class Model:
             raise ValueError("prony_g and prony_tau differ in length")
         if sum(mat.prony_g) >= 1.0 or any(g < 0 for g in mat.prony_g):
             raise ValueError("Prony terms need g_i >= 0 and sum g_i < 1")
-        mat.K0  # validates D1 / bulk_to_shear
+        _ = mat.K0  # validates D1 / bulk_to_shear
         self.materials.append(mat)
         return len(self.materials) - 1
 
@@ -207,10 +234,10 @@ class Model:
                       compression_factor=1.0, alpha=0.0) -> int:
         self._check_mutable()
         q = np.asarray(quads, dtype=np.int64).reshape(-1, 4)
-        self._layers.append(dict(quads=q, k=E_c * A_c / s, rho_a=float(density_area),
-                                 direction=direction, angle_deg=angle_deg,
-                                 cf=float(compression_factor), alpha=float(alpha),
-                                 E_c=E_c, A_c=A_c, s=s))
+        self._layers.append({"quads": q, "k": E_c * A_c / s, "rho_a": float(density_area),
+                                 "direction": direction, "angle_deg": angle_deg,
+                                 "cf": float(compression_factor), "alpha": float(alpha),
+                                 "E_c": E_c, "A_c": A_c, "s": s})
         return len(self._layers) - 1
 
     def _amp_id(self, amp):
@@ -237,8 +264,8 @@ class Model:
 
     def fix(self, nodes, dofs="xyz") -> int:
         self._check_mutable()
-        self._bcs.append(dict(nodes=np.atleast_1d(np.asarray(nodes, np.int64)),
-                              dofs=self._dofs(dofs), code=1, value=np.zeros(3), amp=-1))
+        self._bcs.append({"nodes": np.atleast_1d(np.asarray(nodes, np.int64)),
+                              "dofs": self._dofs(dofs), "code": 1, "value": np.zeros(3), "amp": -1})
         return len(self._bcs) - 1
 
     def prescribe_velocity(self, nodes, dofs, value, amplitude=None) -> int:
@@ -248,8 +275,8 @@ class Model:
         vv = np.broadcast_to(np.asarray(value, float), (len(dl),))
         for d, x in zip(dl, vv):
             val[d] = x
-        self._bcs.append(dict(nodes=np.atleast_1d(np.asarray(nodes, np.int64)), dofs=dl,
-                              code=2, value=val, amp=self._amp_id(amplitude)))
+        self._bcs.append({"nodes": np.atleast_1d(np.asarray(nodes, np.int64)), "dofs": dl,
+                              "code": 2, "value": val, "amp": self._amp_id(amplitude)})
         return len(self._bcs) - 1
 
     def add_nodal_force(self, nodes, force, amplitude=None):
@@ -290,8 +317,8 @@ class Model:
                 continue
             raise ValueError(f"bad rigid-body dof spec {k}={spec!r}")
         I = np.zeros((3, 3)) if inertia is None else np.asarray(inertia, float).reshape(3, 3)
-        self._bodies.append(dict(nodes=nodes, ref=np.asarray(ref_point, float).reshape(3),
-                                 mass=float(mass), I=I, code=code, val=val, amp=amp))
+        self._bodies.append({"nodes": nodes, "ref": np.asarray(ref_point, float).reshape(3),
+                                 "mass": float(mass), "I": I, "code": code, "val": val, "amp": amp})
         b = len(self._bodies) - 1
         if velocity is not None or omega is not None:
             self._rb_v0[b] = (np.zeros(3) if velocity is None else np.asarray(velocity, float),
@@ -300,18 +327,18 @@ class Model:
 
     def add_quarter_car(self, body, mass, k, c, height=0.5, preload=0.0, fixed=False) -> int:
         self._check_mutable()
-        self._qcars.append(dict(body=int(body), mass=float(mass), k=float(k), c=float(c),
-                                height=float(height), preload=float(preload),
-                                fixed=bool(fixed)))
+        self._qcars.append({"body": int(body), "mass": float(mass), "k": float(k), "c": float(c),
+                                "height": float(height), "preload": float(preload),
+                                "fixed": bool(fixed)})
         return len(self._qcars) - 1
 
     def set_road(self, road: Road, nodes, mu=1.0, k_n=None, penalty_scale=0.1,
                  damping_ratio=0.1, k_t=None, search_radius=None):
         self._check_mutable()
         nodes = np.unique(np.asarray(nodes, np.int64))
-        self._road = dict(road=road, nodes=nodes, mu=float(mu), k_n=k_n,
-                          penalty_scale=float(penalty_scale), zeta=float(damping_ratio),
-                          k_t=k_t, search_radius=search_radius)
+        self._road = {"road": road, "nodes": nodes, "mu": float(mu), "k_n": k_n,
+                          "penalty_scale": float(penalty_scale), "zeta": float(damping_ratio),
+                          "k_t": k_t, "search_radius": search_radius}
 
     def add_history_nodes(self, nodes):
         """Record displacement u = x - X and velocity (v^{n+1/2}) of these nodes in the
@@ -364,9 +391,9 @@ class Model:
         self.n_hex = len(conn)
         if conn.size and (conn.min() < 0 or conn.max() >= N):
             raise ValueError("hex connectivity refers to a missing node")
-        ref = hex8.reference_data(X, conn) if len(conn) else dict(
-            dN=np.zeros((0, 8, 3)), V0=np.zeros(0), hX=np.zeros((0, 4, 3)), vol=np.zeros(0),
-            mass_w=np.zeros((0, 8)), lchar=np.zeros(0), gradsq=np.zeros(0))
+        ref = hex8.reference_data(X, conn) if len(conn) else {
+            "dN": np.zeros((0, 8, 3)), "V0": np.zeros(0), "hX": np.zeros((0, 4, 3)), "vol": np.zeros(0),
+            "mass_w": np.zeros((0, 8)), "lchar": np.zeros(0), "gradsq": np.zeros(0)}
         self._href = ref
         self._hconn = conn
         self._hmat = mat
@@ -530,11 +557,11 @@ class Model:
         self._MA = None
 
     # ------------------------------------------------------------------ time step
-    def stable_dt(self, safety=0.9, current=False):
+    def stable_dt(self, safety=0.9, current=False, global_iterations=100):
         """Stable time-step estimates (PHYSICS §1.3 P 10, §3); see timestep.py."""
         self.build()
         x = self.positions if (current and self._ST is not None) else self.X
-        return timestep.estimate(self, x, safety)
+        return timestep.estimate(self, x, safety, global_iterations)
 
     def mass_scale(self, target_dt, safety=0.9):
         """Add mass so that safety * dt_crit >= target_dt everywhere; returns the report."""
@@ -579,7 +606,6 @@ class Model:
         self.build()
         if self.dt is None:
             self.set_dt(None)
-        N = self.n_nodes
         amps = self._amps
         akind = _i64([a.kind for a in amps] + [0])
         apar = _f64([[a.t0, a.tr] for a in amps] + [[0.0, 0.0]], (2,))
@@ -623,7 +649,6 @@ class Model:
             la = _i64([l[2] for l in self._loads])
         else:
             ln, lf, la = _i64([]), _f64([], (3,)), _i64([])
-        nb = len(self._bodies)
         qb = _i64([q["body"] for q in self._qcars])
         qm = _f64([q["mass"] for q in self._qcars])
         qk = _f64([q["k"] for q in self._qcars])
@@ -631,37 +656,37 @@ class Model:
         qL0 = _f64([q["height"] + (q["preload"] / q["k"] if q["k"] > 0 else 0.0)
                     for q in self._qcars])
         qf = _i64([int(q["fixed"]) for q in self._qcars])
-        d = dict(
-            conn=np.ascontiguousarray(self._hconn, dtype=np.int32),
-            dN=_f64(self._href["dN"], (8, 3)), V0=_f64(self._href["V0"]),
-            hX=_f64(self._href["hX"], (4, 3)), khg=_f64(self._khg),
-            h_lo=self._h_lo, h_hi=self._h_hi, h_mat=self._h_mat, matp=_f64(self._matp),
-            prony_g=_f64(self._pg), prony_tau=_f64(self._ptau),
-            mconn=np.ascontiguousarray(self._mconn, dtype=np.int32), md=_f64(self._md, (4, 4)),
-            mw=_f64(self._mw, (4,)), mlayer=_i64(self._mlayer), lay_k=_f64(self._lay_k),
-            lay_cf=_f64(self._lay_cf), m_lo=self._m_lo, m_hi=self._m_hi,
-            faces=_i64(self._faces, (4,)), fp=_f64(self._fp), famp=_i64(self._famp),
-            p_lo=self._p_lo, p_hi=self._p_hi, node_ptr=self._node_ptr,
-            node_slot=self._node_slot, n_lo=self._n_lo, n_hi=self._n_hi,
-            m=_f64(self.nodal_mass), mphys=_f64(self.nodal_mass_phys), am=_f64(self._am),
-            grav=_f64(self.gravity), node_rb=_i64(self._node_rb),
-            bc_code=_i64(bc_code), bc_val=_f64(bc_val), bc_amp=_i64(bc_amp),
-            bc_group=_i64(bc_group), load_node=ln, load_f=lf, load_amp=la,
-            akind=akind, apar=apar, aoff=aoff, atab_t=_f64(tt + [0.0]), atab_a=_f64(ta + [0.0]),
-            cnodes=_i64(cn), ckn=_f64(kn), ccn=_f64(cc), ckt=_f64(kt), c_lo=c_lo, c_hi=c_hi,
-            road_z=_f64(road_z),
-            rb_ptr=_i64(self._rb_ptr), rb_nodes=_i64(self._rb_nodes), rb_d=_f64(self._rb_d, (3,)),
-            rb_mass=_f64(self._rb_mass), rb_mown=_f64(self._rb_mown),
-            rb_I0=_f64(self._rb_I0, (3, 3)), rb_Iown=_f64(self._rb_Iown, (3, 3)),
-            rb_dref=_f64(self._rb_dref, (3,)),
-            rb_code=_i64([b["code"] for b in self._bodies], (6,)),
-            rb_val=_f64([b["val"] for b in self._bodies], (6,)),
-            rb_amp=_i64([b["amp"] for b in self._bodies], (6,)),
-            qc_body=qb, qc_mass=qm, qc_k=qk, qc_c=qcc, qc_L0=qL0, qc_fixed=qf,
-            fpar=_f64([mu, x0, dx]),
-            probe=_i64(self._probes), probe_X=_f64(self.X[self._probes], (3,)),
-            ipar=_i64([msearch, 8 * self.n_hex, 8 * self.n_hex + 4 * len(self._mconn),
-                       len(self._bcs)]))
+        d = {
+            "conn": np.ascontiguousarray(self._hconn, dtype=np.int32),
+            "dN": _f64(self._href["dN"], (8, 3)), "V0": _f64(self._href["V0"]),
+            "hX": _f64(self._href["hX"], (4, 3)), "khg": _f64(self._khg),
+            "h_lo": self._h_lo, "h_hi": self._h_hi, "h_mat": self._h_mat, "matp": _f64(self._matp),
+            "prony_g": _f64(self._pg), "prony_tau": _f64(self._ptau),
+            "mconn": np.ascontiguousarray(self._mconn, dtype=np.int32), "md": _f64(self._md, (4, 4)),
+            "mw": _f64(self._mw, (4,)), "mlayer": _i64(self._mlayer), "lay_k": _f64(self._lay_k),
+            "lay_cf": _f64(self._lay_cf), "m_lo": self._m_lo, "m_hi": self._m_hi,
+            "faces": _i64(self._faces, (4,)), "fp": _f64(self._fp), "famp": _i64(self._famp),
+            "p_lo": self._p_lo, "p_hi": self._p_hi, "node_ptr": self._node_ptr,
+            "node_slot": self._node_slot, "n_lo": self._n_lo, "n_hi": self._n_hi,
+            "m": _f64(self.nodal_mass), "mphys": _f64(self.nodal_mass_phys), "am": _f64(self._am),
+            "grav": _f64(self.gravity), "node_rb": _i64(self._node_rb),
+            "bc_code": _i64(bc_code), "bc_val": _f64(bc_val), "bc_amp": _i64(bc_amp),
+            "bc_group": _i64(bc_group), "load_node": ln, "load_f": lf, "load_amp": la,
+            "akind": akind, "apar": apar, "aoff": aoff, "atab_t": _f64(tt + [0.0]), "atab_a": _f64(ta + [0.0]),
+            "cnodes": _i64(cn), "ckn": _f64(kn), "ccn": _f64(cc), "ckt": _f64(kt), "c_lo": c_lo, "c_hi": c_hi,
+            "road_z": _f64(road_z),
+            "rb_ptr": _i64(self._rb_ptr), "rb_nodes": _i64(self._rb_nodes), "rb_d": _f64(self._rb_d, (3,)),
+            "rb_mass": _f64(self._rb_mass), "rb_mown": _f64(self._rb_mown),
+            "rb_I0": _f64(self._rb_I0, (3, 3)), "rb_Iown": _f64(self._rb_Iown, (3, 3)),
+            "rb_dref": _f64(self._rb_dref, (3,)),
+            "rb_code": _i64([b["code"] for b in self._bodies], (6,)),
+            "rb_val": _f64([b["val"] for b in self._bodies], (6,)),
+            "rb_amp": _i64([b["amp"] for b in self._bodies], (6,)),
+            "qc_body": qb, "qc_mass": qm, "qc_k": qk, "qc_c": qcc, "qc_L0": qL0, "qc_fixed": qf,
+            "fpar": _f64([mu, x0, dx]),
+            "probe": _i64(self._probes), "probe_X": _f64(self.X[self._probes], (3,)),
+            "ipar": _i64([msearch, 8 * self.n_hex, 8 * self.n_hex + 4 * len(self._mconn),
+                       len(self._bcs)])}
         self._MA = ModelArrays(**{k: d[k] for k in MODEL_FIELDS})
         return self._MA
 
@@ -704,29 +729,29 @@ class Model:
             n = body["nodes"]
             v[n] = vc + np.cross(w, self._rb_d[self._rb_ptr[b]:self._rb_ptr[b + 1]])
             rb_vref[b] = vc + np.cross(w, self._rb_dref[b])
-        bc_code, bc_val, bc_amp, _ = self._bc
+        bc_code, _bc_val, _bc_amp, _ = self._bc
         v[bc_code == 1] = 0.0
         qz = _f64([self._rb_Xc[q["body"]][2] + q["height"] for q in self._qcars])
         qv = _f64([0.0 if q["fixed"] else rb_vc[q["body"], 2] for q in self._qcars])
         scal = np.zeros(N_SC)
         scal[SC_DT] = self.dt
         ng = len(self._bcs)
-        st = dict(
-            x=self._x0.copy(), v=_f64(v), H=np.zeros((E, nt, 6)), S0old=np.zeros((E, 6)),
-            ut=np.zeros((len(MA.cnodes), 3)), fold=np.zeros((len(MA.cnodes), 3)),
-            gap=np.zeros(len(MA.cnodes)),
-            rb_xc=_f64(self._rb_Xc.copy(), (3,)), rb_vc=_f64(rb_vc, (3,)),
-            rb_R=_f64(np.tile(np.eye(3), (nb, 1, 1)), (3, 3)), rb_w=_f64(rb_w, (3,)),
-            rb_ang=np.zeros((nb, 3)), rb_vref=_f64(rb_vref, (3,)), rb_out=np.zeros((nb, N_RO)),
-            qc_z=qz, qc_v=qv, qc_out=np.zeros((nq, N_QO)),
-            scal=scal, acc=np.zeros(N_ACC), en=np.zeros(N_EN),
-            slots=np.zeros((self._n_slots, 3)), fn=np.zeros((N, 3)),
-            hp=np.zeros((len(self._h_lo), N_HP)), mp=np.zeros((len(self._m_lo), N_MP)),
-            pp=np.zeros((len(self._p_lo), 1)), cp=np.zeros((len(MA.c_lo), N_CP)),
-            rp=np.zeros(N_RP), npart=np.zeros((len(self._n_lo), N_NP)),
-            react=np.zeros((len(self._n_lo), 3 * ng)), minJ=np.zeros(len(self._h_lo)),
-            minJ_e=np.zeros(len(self._h_lo), np.int64), bad_node=np.zeros(len(self._n_lo), np.int64),
-            ctot=np.zeros(4), creact=np.zeros(3 * ng))
+        st = {
+            "x": self._x0.copy(), "v": _f64(v), "H": np.zeros((E, nt, 6)), "S0old": np.zeros((E, 6)),
+            "ut": np.zeros((len(MA.cnodes), 3)), "fold": np.zeros((len(MA.cnodes), 3)),
+            "gap": np.zeros(len(MA.cnodes)),
+            "rb_xc": _f64(self._rb_Xc.copy(), (3,)), "rb_vc": _f64(rb_vc, (3,)),
+            "rb_R": _f64(np.tile(np.eye(3), (nb, 1, 1)), (3, 3)), "rb_w": _f64(rb_w, (3,)),
+            "rb_ang": np.zeros((nb, 3)), "rb_vref": _f64(rb_vref, (3,)), "rb_out": np.zeros((nb, N_RO)),
+            "qc_z": qz, "qc_v": qv, "qc_out": np.zeros((nq, N_QO)),
+            "scal": scal, "acc": np.zeros(N_ACC), "en": np.zeros(N_EN),
+            "slots": np.zeros((self._n_slots, 3)), "fn": np.zeros((N, 3)),
+            "hp": np.zeros((len(self._h_lo), N_HP)), "mp": np.zeros((len(self._m_lo), N_MP)),
+            "pp": np.zeros((len(self._p_lo), 1)), "cp": np.zeros((len(MA.c_lo), N_CP)),
+            "rp": np.zeros(N_RP), "npart": np.zeros((len(self._n_lo), N_NP)),
+            "react": np.zeros((len(self._n_lo), 3 * ng)), "minJ": np.zeros(len(self._h_lo)),
+            "minJ_e": np.zeros(len(self._h_lo), np.int64), "bad_node": np.zeros(len(self._n_lo), np.int64),
+            "ctot": np.zeros(4), "creact": np.zeros(3 * ng)}
         self._ST = StateArrays(**{k: st[k] for k in STATE_FIELDS})
 
     # ------------------------------------------------------------------ history
@@ -773,12 +798,16 @@ class Model:
         numba.set_num_threads(int(n))
 
     def run(self, n_steps, history_every=100, chunk=2000, progress=None, energy_tol=0.05,
-            energy_floor=1e-9, check_after=200, dt_auto=False):
+            energy_floor=1e-9, check_after=200, dt_auto=False, threads=None):
         """Advance n_steps steps; returns this run's history (dict of 1-D arrays).
 
         energy_tol: blow-up guard, stop when |E_total - E_0| > energy_tol * largest energy
         (checked once the largest energy exceeds energy_floor [J] and after check_after
         steps; 0 disables).
+        threads: numba threads for this run; default: all for models with >= 4000 elements,
+        1 below that (a parallel region per kernel costs more than it saves on tiny
+        models, and far more on an oversubscribed machine).  Results are bit-identical
+        for any thread count.
         dt_auto: before every chunk, re-estimate the stable step on the current geometry
         (element lengths shrink under large deformation) and lower dt if needed (never
         raises it above the value set by set_dt / mass_scale)."""
@@ -791,8 +820,24 @@ class Model:
         s0 = int(ST.scal[1])
         n_rec = (s0 + n_steps) // every - s0 // every
         hist = np.zeros((max(n_rec, 0), len(self.channel_names())))
-        done, rec = 0, 0
         dt_user = self.dt
+        nthr_saved = numba.get_num_threads()
+        if threads is None:
+            threads = nthr_saved if self.n_hex + len(self._mconn) >= 4000 else 1
+        numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+        try:
+            self._run_loop(MA, ST, n_steps, every, hist, chunk, progress, energy_tol,
+                           energy_floor, check_after, dt_auto, dt_user)
+        finally:
+            numba.set_num_threads(nthr_saved)
+        hist = hist[:self._rec]
+        self._hist_runs.append(hist)
+        return self._hist_dict(hist)
+
+    def _run_loop(self, MA, ST, n_steps, every, hist, chunk, progress, energy_tol,
+                  energy_floor, check_after, dt_auto, dt_user):
+        done, rec = 0, 0
+        self._rec = 0
         while done < n_steps:
             k = min(int(chunk), n_steps - done)
             if dt_auto:
@@ -802,19 +847,17 @@ class Model:
             status, nd, rec, bad, worst = advance(MA, ST, k, every, hist, rec, float(energy_tol),
                                                   float(energy_floor), int(check_after))
             done += nd
+            self._rec = rec
             if status != 0:
                 self._hist_runs.append(hist[:rec])
                 self._blowup(status, bad, worst)
             if progress is not None:
                 progress(self)
-        hist = hist[:rec]
-        self._hist_runs.append(hist)
-        return self._hist_dict(hist)
 
     def run_until(self, t_end, **kw):
         if self._ST is None:
             self._init_state()
-        n = int(math.ceil((t_end - self.time) / self.dt - 1e-9))
+        n = math.ceil((t_end - self.time) / self.dt - 1e-9)
         return self.run(max(n, 0), **kw)
 
     def _blowup(self, status, bad, worst):

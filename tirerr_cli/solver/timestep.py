@@ -30,7 +30,7 @@ import math
 
 import numpy as np
 
-from .hex8 import M_ALPHA, M_BETA, M_Q1, M_RHO, M_K0, M_MU0, char_lengths_current
+from .hex8 import M_ALPHA, M_BETA, M_K0, M_MU0, M_Q1, M_RHO, char_lengths_current
 
 
 def _damped(omega, xi):
@@ -60,8 +60,8 @@ def _membrane_geom(model, x):
     return area / edges.max(1), area
 
 
-def estimate(model, x, safety=0.9):
-    res = dict(safety=safety)
+def estimate(model, x, safety=0.9, global_iterations=100):
+    res = {"safety": safety}
     N = model.n_nodes
     K = np.zeros(N)               # sum of k_{e,i}
     beta_n = np.zeros(N)
@@ -80,7 +80,7 @@ def estimate(model, x, safety=0.9):
         np.maximum.at(q1_n, model._hconn.ravel(), np.repeat(q1, 8))
     dt_mem = math.inf
     if len(model._mconn):
-        L, area = _membrane_geom(model, x)
+        L, _area = _membrane_geom(model, x)
         kl = model._lay_k[model._mlayer]
         rho_a = np.array([model._layers[l]["rho_a"] for l in model._mlayer])
         c = np.sqrt(kl / rho_a)
@@ -99,7 +99,7 @@ def estimate(model, x, safety=0.9):
         crit_n = int(np.flatnonzero(act)[k])
     dt_glob = math.inf
     if model.n_hex or len(model._mconn):
-        w = global_omega(model, x if x is not model.X else None)
+        w = global_omega(model, x if x is not model.X else None, n_iter=global_iterations)
         if w > 0:
             mp = model._matp
             xi = float(np.max(mp[:, M_BETA])) * w / 2 + float(np.max(mp[:, M_Q1]))
@@ -122,7 +122,7 @@ def _omega_target(dt, beta, q1):
 def mass_scale(model, target_dt, safety=0.9):
     """Scale hex densities, then add nodal mass where the nodal estimate is still short."""
     dtc = target_dt / safety
-    report = dict(target_dt=target_dt, by_group={})
+    report = {"target_dt": target_dt, "by_group": {}}
     mphys_total = model.total_mass()
     added = 0.0
     n_scaled = 0
@@ -153,7 +153,7 @@ def mass_scale(model, target_dt, safety=0.9):
             np.add.at(K, model._hconn.ravel(), kei.ravel())
             np.maximum.at(beta_n, model._hconn.ravel(), np.repeat(beta, 8))
             np.maximum.at(q1_n, model._hconn.ravel(), np.repeat(q1, 8))
-        L, area = _membrane_geom(model, model.X)
+        L, _area = _membrane_geom(model, model.X)
         kl = model._lay_k[model._mlayer]
         np.add.at(K, model._mconn.ravel(), (4.0 * kl[:, None] * model._mmassw
                                            / (L ** 2)[:, None]).ravel())
@@ -192,6 +192,17 @@ def mass_scale(model, target_dt, safety=0.9):
 
 def global_omega(model, x=None, n_iter=100, seed=0):
     """Largest circular frequency of M^-1 K (power iteration, Rayleigh quotient in M)."""
+    import numba
+    saved = numba.get_num_threads()
+    if model.n_hex + len(model._mconn) < 4000:
+        numba.set_num_threads(1)
+    try:
+        return _global_omega(model, x, n_iter, seed)
+    finally:
+        numba.set_num_threads(saved)
+
+
+def _global_omega(model, x, n_iter, seed):
     from .assembly import gather
     from .hex8 import N_HP, hex_forces
     from .membrane import N_MP, membrane_forces

@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 
-from .meshes import box_mesh, boundary_faces, select
+from .meshes import boundary_faces, box_mesh, select
 from .model import Amplitude, Material, Model, Road
 
 CASES = {}
@@ -30,14 +30,14 @@ def case(name):
 
 def _row(name, ref, computed, refval, err, tol, note="", ok=None):
     ok = (err <= tol) if ok is None else ok
-    return dict(case=name, reference=ref, computed=computed, reference_value=refval,
-                error=float(err), tolerance=float(tol), status="PASS" if ok else "FAIL",
-                note=note)
+    return {"case": name, "reference": ref, "computed": computed, "reference_value": refval,
+                "error": float(err), "tolerance": float(tol), "status": "PASS" if ok else "FAIL",
+                "note": note}
 
 
 def rubber(**kw):
-    p = dict(density=1100.0, C10=0.5e6, C20=-0.02e6, C30=0.003e6, bulk_to_shear=20.0,
-             hourglass=0.1)
+    p = {"density": 1100.0, "C10": 0.5e6, "C20": -0.02e6, "C30": 0.003e6, "bulk_to_shear": 20.0,
+             "hourglass": 0.1}
     p.update(kw)
     return Material(**p)
 
@@ -164,7 +164,6 @@ def case_prony():
     L = 0.01
     X, conn = unit_cube(L)
     m = Model(X)
-    m0 = rubber()
     dt_probe = Model(X)
     dt_probe.add_hexes(conn, dt_probe.add_material(rubber()))
     dt = dt_probe.stable_dt()["dt"]
@@ -262,7 +261,7 @@ def _zero_crossings(t, u):
 def case_bar_vibration():
     """Fixed-free laterally constrained bar released in its first mode: frequency vs
     c_d/(4L) and the energy balance over 10 000 steps (drift < 0.5 % of the largest energy)."""
-    m, mat, L, h, tip = _bar_vibration()
+    _m, mat, L, h, tip = _bar_vibration()
     u = h[f"node{tip}_ux"]
     zc = _zero_crossings(h["time_s"], u - u.mean())
     f = 1.0 / np.mean(np.diff(zc))
@@ -284,7 +283,7 @@ def case_rayleigh():
     w = 2 * math.pi * mat0.c_dilatational / (4 * L)
     alpha = 2 * w * 0.01
     beta = 2 * 0.01 / w
-    m, mat, L, h, tip = _bar_vibration(alpha, beta, n_steps=6000)
+    _m, _mat, L, h, tip = _bar_vibration(alpha, beta, n_steps=6000)
     t = h["time_s"]
     u = h[f"node{tip}_ux"]
     # peaks of u
@@ -320,8 +319,8 @@ def _spin_model(omega_vec, n_steps):
     x0 = X @ F0.T
     x0[:, 2] += 0.02 * X[:, 0] * X[:, 1] / L     # bilinear field: excites hourglass modes
     m.set_initial_positions(x0)
-    dofs = dict(x="fixed", y="fixed", z="fixed", rx=("velocity", omega_vec[0]),
-                ry=("velocity", omega_vec[1]), rz=("velocity", omega_vec[2]))
+    dofs = {"x": "fixed", "y": "fixed", "z": "fixed", "rx": ("velocity", omega_vec[0]),
+                "ry": ("velocity", omega_vec[1]), "rz": ("velocity", omega_vec[2])}
     m.add_rigid_body(np.arange(len(X)), x0.mean(0), 0.0, None, dofs)
     m.set_dt(None)
     h = m.run(n_steps, history_every=50)
@@ -479,15 +478,18 @@ def _bonded_block(n):
 @case("bonded_block_compression")
 def case_bonded_block():
     """Bonded 20x20x10 mm rubber block compressed 10 % quasi-statically (1/8 model, slow
-    sin^2 velocity ramp, mass damping): reaction force on meshes n = 2, 4, 8; converged when
-    the change between the two finest meshes is < 2 %; observed order p reported."""
-    F = np.array([_bonded_block(n) for n in (2, 4, 8)])
-    p = math.log(abs(F[1] - F[0]) / abs(F[2] - F[1])) / math.log(2)
-    ch = abs(F[2] - F[1]) / abs(F[2])
-    Fex = F[2] + (F[2] - F[1]) / (2 ** p - 1) if p > 0 else F[2]
+    sin^2 velocity ramp, mass damping): reaction force on meshes n = 2, 4, 8, 16 elements
+    per half width; converged when the change between the two finest meshes is < 1 %;
+    observed order p from the three finest and the Richardson extrapolation reported."""
+    ns = (2, 4, 8, 16)
+    F = np.array([_bonded_block(n) for n in ns])
+    p = math.log(abs(F[2] - F[1]) / abs(F[3] - F[2])) / math.log(2)
+    ch = abs(F[3] - F[2]) / abs(F[3])
+    Fex = F[3] + (F[3] - F[2]) / (2 ** p - 1) if p > 0 else F[3]
     return _row("bonded_block_compression", "mesh convergence (Richardson)",
-                "F = " + ", ".join(f"{f:.2f}" for f in F) + f" N (n=2,4,8); order {p:.2f}",
-                f"extrapolated {Fex:.2f} N", ch, 0.02)
+                "F = " + ", ".join(f"{f:.2f}" for f in F) + f" N (n=2,4,8,16); order {p:.2f}",
+                f"extrapolated {Fex:.2f} N", ch, 0.01,
+                note="error = relative change between the two finest meshes")
 
 
 # ------------------------------------------------------------------------------- case 10
@@ -507,7 +509,7 @@ def _dt_run(factor, n_steps=2000, seed=0, mat=None, perturb=0.0):
     m.set_dt(factor * est["dt"])
     try:
         h = m.run(n_steps, history_every=10, energy_tol=0.0)
-    except Exception:
+    except Exception:  # noqa: BLE001 (any failure = unstable)
         return False, est, None
     ke = h["kinetic_j"]
     ok = np.all(np.isfinite(ke)) and np.max(np.abs(ke)) < 10 * max(abs(ke[0]), 1e-30)
@@ -519,7 +521,7 @@ def case_dt():
     """(a) 20 000 steps at the estimated step on a distorted mesh with default rubber
     (bulk viscosity, beta damping) stay bounded; (b) on a uniform 6^3 cube mesh the true
     limit found by bisection is within [1, 1.3] x the estimate (safety 0.9 included)."""
-    ok_long, est_long, h = _dt_run(1.0, 20000, mat=rubber(beta=1e-7), perturb=0.3)
+    ok_long, _est_long, _h = _dt_run(1.0, 20000, mat=rubber(beta=1e-7), perturb=0.3)
     lo, hi = 1.0, 2.0
     ok_lo = _dt_run(lo)[0]
     for _ in range(8):
@@ -559,7 +561,7 @@ def _block_on_road(vx=0.0, mu=0.0, n_steps=None, road=None, alpha=None):
 def case_contact_static():
     """Rubber block resting on the flat road under gravity (mass damping): contact force =
     weight."""
-    m, X = _block_on_road(alpha=2000.0)
+    m, _X = _block_on_road(alpha=2000.0)
     n = int(0.05 / m.dt)
     h = m.run(n, history_every=10)
     W = m.total_mass() * 9.81
@@ -606,8 +608,8 @@ def case_rigid_reaction():
     bottom = select(X, 2, 0.0)
     T = 0.02
     m.add_rigid_body(bottom, (0.01, 0.01, 0.0), 0.5, np.eye(3) * 1e-4,
-                     dict(x=("velocity", a_acc * 1e3 * T, Amplitude.ramp(1e3 * T)), y="fixed",
-                          z="fixed", rx="fixed", ry="fixed", rz="fixed"))
+                     {"x": ("velocity", a_acc * 1e3 * T, Amplitude.ramp(1e3 * T)), "y": "fixed",
+                          "z": "fixed", "rx": "fixed", "ry": "fixed", "rz": "fixed"})
     m.set_dt(None)
     h = m.run(int(T / m.dt), history_every=1)
     t = h["time_s"]
@@ -699,6 +701,71 @@ def case_pressure():
                 f"{h['internal_j'][-1]:.4e} J, damping {h['damping_j'][-1]:.3e} J")
 
 
+# ------------------------------------------------------------------------------- integration
+def ring_mesh(n_theta=48, n_r=2, n_w=2, r_in=0.07, r_out=0.1, width=0.04):
+    """Annulus of hexes about the y axis (x forward, z up), VTK order, positive volume."""
+    th = np.linspace(0, 2 * np.pi, n_theta, endpoint=False)
+    r = np.linspace(r_in, r_out, n_r + 1)
+    y = np.linspace(-width / 2, width / 2, n_w + 1)
+    T, Rr, Y = np.meshgrid(th, r, y, indexing="ij")
+    nodes = np.stack([Rr.ravel() * np.cos(T.ravel()), Y.ravel(), Rr.ravel() * np.sin(T.ravel())], 1)
+    nid = lambda i, j, k: ((i % n_theta) * (n_r + 1) + j) * (n_w + 1) + k
+    conn = []
+    for i in range(n_theta):
+        for j in range(n_r):
+            for k in range(n_w):
+                conn.append([nid(i, j, k), nid(i + 1, j, k), nid(i + 1, j + 1, k), nid(i, j + 1, k),
+                             nid(i, j, k + 1), nid(i + 1, j, k + 1), nid(i + 1, j + 1, k + 1),
+                             nid(i, j + 1, k + 1)])
+    conn = np.array(conn, dtype=np.int64)
+    from .hex8 import reference_data
+    try:
+        reference_data(nodes, conn[:1])
+    except ValueError:
+        conn = conn[:, [0, 3, 2, 1, 4, 7, 6, 5]]
+    return nodes, conn
+
+
+@case("rolling_ring")
+def case_rolling_ring():
+    """Integration: a solid rubber ring on a rigid hub (rigid body: x velocity prescribed,
+    z and spin free) with a quarter car on top, rolling on the flat road with friction
+    mu = 1 under gravity.  Checks: energy balance < 1 % of the largest energy, free-rolling
+    spin omega R_out / v within [0.97, 1.05] (rolling radius just under R_out), mean
+    vertical contact force = total weight within 3 % over the last third."""
+    X, conn = ring_mesh()
+    r_out, v = 0.1, 1.0
+    mat = rubber(C10=1.0e6, beta=2e-6)
+    m = Model(X)
+    m.add_hexes(conn, m.add_material(mat))
+    rr = np.hypot(X[:, 0], X[:, 2])
+    hub = np.flatnonzero(np.abs(rr - 0.07) < 1e-9)
+    tread = np.flatnonzero(np.abs(rr - r_out) < 1e-9)
+    b = m.add_rigid_body(hub, (0, 0, 0), 1.0, np.diag([1e-3, 2e-3, 1e-3]),
+                         {"x": ("velocity", v), "y": "fixed", "z": "free", "rx": "fixed", "ry": "free",
+                              "rz": "fixed"})
+    mc, k = 5.0, 2e4
+    m.add_quarter_car(b, mc, k, 2 * 0.7 * math.sqrt(k * mc), height=0.3)
+    m.set_gravity((0, 0, -9.81))
+    m.set_road(Road(-0.5, 0.002, np.full(1001, -r_out)), tread, mu=1.0)
+    m.set_initial_velocity((v, 0, 0), omega=(0, v / r_out, 0), center=(0, 0, 0))
+    m.set_dt(None)
+    T = 0.45
+    h = m.run(int(T / m.dt), history_every=10)
+    t = h["time_s"]
+    big = max(np.max(np.abs(h[c])) for c in ("kinetic_j", "internal_j", "external_work_j"))
+    err = np.max(np.abs(h["balance_error_j"])) / big
+    late = t > 2 * T / 3
+    ratio = np.mean(h["rb_omega_y"][late]) * r_out / v
+    W = (m.total_mass() + mc) * 9.81
+    fz = np.mean(h["contact_fz"][late])
+    ok = err < 0.01 and 0.97 <= ratio <= 1.05 and abs(fz - W) / W < 0.03
+    return _row("rolling_ring", "energy balance; omega R/v; Fz = weight",
+                f"balance {err:.2e}, omega R/v {ratio:.4f}, Fz {fz:.2f} N vs W {W:.2f} N, "
+                f"mean Fx {np.mean(h['rb_fx'][late]):.3f} N", "1 % ; [0.97,1.05] ; 3 %",
+                err, 0.01, ok=ok, note=f"{len(t)*10} steps, dt {m.dt:.2e} s")
+
+
 # ------------------------------------------------------------------------------- runner
 def run_cases(names=None):
     """Run the named cases (default all) and return their rows (with wall time)."""
@@ -710,7 +777,7 @@ def run_cases(names=None):
         t0 = time.perf_counter()
         try:
             r = CASES[n]()
-        except Exception as exc:  # a crashing case is a failing case
+        except Exception as exc:  # noqa: BLE001 (a crashing case is a failing case)
             r = _row(n, "-", f"error: {type(exc).__name__}: {exc}", "-", math.inf, 0.0, ok=False)
         r["wall_s"] = time.perf_counter() - t0
         rows.append(r)
