@@ -23,6 +23,7 @@ install: $(STAMP)
 
 ## make test: create .venv, install with the dev extra, run the whole suite (slow cases at small size)
 test: $(STAMP)
+	@bash scripts/ensure_chromium.sh
 	$(BIN)/python -m pytest -q $(PYTEST_ARGS)
 
 ## make test-fast: skip the end-to-end cases

@@ -9,10 +9,10 @@ tyre:
   size: 235/60R18
   inflation_kpa: 200
   mesh:
-    circumferential_elements: 60     # 6° sectors, ~39 mm of tread per element
+    circumferential_elements: 48     # 7.5° sectors, ~48 mm of tread per element
     tread_layers: 1
     sidewall_layers: 1
-    target_size_mm: 10
+    target_size_mm: 12
 
 vehicle:
   speed_kmh: 30
@@ -31,3 +31,6 @@ road:
   run_out_m: 0.3
 
 contact: {friction: 1.0}
+
+simulation:
+  target_dt_s: 4.0e-6                # mass scaling of the stiff belt-edge nodes (added mass is reported)

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from tirerr_cli.config import load_config
-from tirerr_cli.stages import BY_NAME, STAGES, execute
+from tirerr_cli.stages import BY_NAME, execute
 
 ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.slow
@@ -21,12 +21,8 @@ SHORT = ["road.calc_revolutions=0.3", "road.run_out_m=0.0", "road.transition_len
 
 
 @pytest.fixture(scope="module")
-def upstream(tmp_path_factory):
-    run = tmp_path_factory.mktemp("sim")
-    cfg = load_config(ROOT / "configs" / "tiny.yaml", SHORT)
-    for st in STAGES[:3]:
-        execute(st, cfg, run)
-    return cfg, run
+def upstream(tiny_chain):
+    return tiny_chain
 
 
 def _copy_upstream(src: Path, dst: Path):
@@ -37,7 +33,6 @@ def _copy_upstream(src: Path, dst: Path):
 
 def test_simulate_contract_and_checks(upstream, tmp_path):
     cfg, run = upstream
-    execute(BY_NAME["simulate"], cfg, run)
     with h5py.File(run / "sim.h5") as f:
         h = f["history"]
         for k in ("time_s", "x_m", "rim_angle_rad", "rim_omega_rad_s", "spindle_fx_n", "spindle_fz_n",
@@ -66,7 +61,12 @@ def test_simulate_contract_and_checks(upstream, tmp_path):
 
 
 def test_interrupt_and_resume_match_uninterrupted(upstream, tmp_path):
-    cfg, run = upstream
+    _, run = upstream
+    cfg = load_config(ROOT / "configs" / "tiny.yaml", SHORT)  # a shorter roll: three runs here
+    (run_short := tmp_path / "up").mkdir()
+    _copy_upstream(run, run_short)
+    execute(BY_NAME["gen-road"], cfg, run_short, force=True)
+    run = run_short
     a, b = tmp_path / "a", tmp_path / "b"
     _copy_upstream(run, a)
     _copy_upstream(run, b)

@@ -1,0 +1,24 @@
+"""Shared fixtures: one run of the whole chain on the tiny config, reused by the
+end-to-end tests of simulate, postprocess and report."""
+
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY_SETS = ["road.transition_length_m=0.1", "road.run_out_m=0.0"]
+
+
+@pytest.fixture(scope="session")
+def tiny_chain(tmp_path_factory):
+    """(cfg, run_dir) after `tirerr run configs/tiny.yaml` (every stage and the report)."""
+    from tirerr_cli.config import load_config
+    from tirerr_cli.report.html import build_report
+    from tirerr_cli.stages import STAGES, execute
+
+    run = tmp_path_factory.mktemp("tiny")
+    cfg = load_config(ROOT / "configs" / "tiny.yaml", TINY_SETS)
+    for st in STAGES:
+        execute(st, cfg, run)
+    build_report(cfg, run)
+    return cfg, run
