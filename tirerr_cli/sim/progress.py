@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import time
 
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
@@ -26,6 +27,9 @@ class RunProgress:
             disable=not enabled,
         )
         self._task = self._bar.add_task(label, total=total, rate="")
+        # In a log file or a batch job there is no live bar: write a line every 30 s instead.
+        self._plain = enabled and not self._bar.console.is_terminal
+        self._last_line = 0.0
 
     def __enter__(self):
         self._bar.__enter__()
@@ -42,3 +46,11 @@ class RunProgress:
         rate = f"{(steps - self._steps0) / dt:,.0f} steps/s"
         kw = {"description": label} if label else {}
         self._bar.update(self._task, completed=min(done, self.total), rate=rate, **kw)
+        now = time.perf_counter()
+        if self._plain and (now - self._last_line > 30.0 or done >= self.total):
+            self._last_line = now
+            frac = max(done / self.total, 1e-9) if self.total else 1.0
+            eta = (now - self._t0) * (1.0 - frac) / frac
+            logging.getLogger("tirerr").info(
+                "%s %.2f/%.2f %s, %s, ETA %.0f s", label or "rolling", done, self.total, self.unit, rate, eta
+            )

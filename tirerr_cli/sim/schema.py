@@ -36,5 +36,5 @@ class SimulationCfg(Strict):
     checkpoint_interval_s: float = Field(120.0, gt=0)
     threads: int = Field(0, ge=0, le=256)
     inflation_time_s: float = Field(0.02, gt=0)
-    settle_time_s: float = Field(0.06, ge=0)
+    settle_time_s: float = Field(0.12, ge=0)
     energy_error_limit: float = Field(0.05, gt=0, le=10)

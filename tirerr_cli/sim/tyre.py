@@ -82,7 +82,9 @@ class TyreModelFactory:
         self.faces = inflow_faces(mesh.nodes_m, mesh.inner_faces)
         self.road_datum_z_m = None  # set after inflation (road surface placed under the tyre)
         self.rolling_radius_m = None
-        self.qs_alpha_per_s = 2.0 * 0.7 * 2 * np.pi * 60.0  # ~70 % critical near the first modes
+        # mass damping for the quasi-static steps: ζ = α/2ω = 0.3 at 60 Hz (the first tyre modes
+        # are 60-100 Hz); more would only slow the approach to equilibrium (overdamped creep)
+        self.qs_alpha_per_s = 2.0 * 0.3 * 2 * np.pi * 60.0
 
     # -- pieces ------------------------------------------------------------------------
     def _materials(self, model: Model, alpha_override):
@@ -148,7 +150,7 @@ class TyreModelFactory:
         if phase.rim == "loaded":
             # with the chassis held, the damper acts on the rim's absolute velocity: make it
             # near-critical for the rim on the tyre so the static step settles in a few periods
-            c = max(c, 2.0 * 0.8 * np.sqrt(self.K_TYRE_GUESS_N_PER_M * cfg.vehicle.rim_mass_kg))
+            c = max(c, 2.0 * 0.5 * np.sqrt(self.K_TYRE_GUESS_N_PER_M * cfg.vehicle.rim_mass_kg))
         model.add_quarter_car(
             rb, mass=m_c, k=k, c=c, preload=preload,
             height=self.QC_HEIGHT_M, fixed=(phase.rim != "rolling"),
