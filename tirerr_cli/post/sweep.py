@@ -107,6 +107,7 @@ def run_point(base: str, assign: dict, sets: list[str], out_dir: str, threads: i
         row.update({k: None for k in RESULT_KEYS})
         row["status"] = f"failed: {why}"[:300]
     row["wall_s"] = round(wall, 2)
+    row["run_dir"] = str(out_dir)
     return row
 
 

@@ -41,6 +41,35 @@ def _series(rows, keys, metric):
     return cond_keys, res
 
 
+def _history_overlay(rows, keys, rep: Path) -> list[tuple[str, str]]:
+    """Spindle force histories of every point on one figure, against travel (P Figs 4-6 for
+    the cleat heights); only for grids of a handful of points."""
+    import h5py
+    import matplotlib.pyplot as plt
+
+    from ..report.html import save_figure
+
+    ok = [r for r in rows if r.get("status") == "ok" and r.get("run_dir")]
+    if not ok or len(ok) > 8:
+        return []
+    fig, axs = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for r in ok:
+        p = Path(r["run_dir"]) / "sim.h5"
+        if not p.is_file():
+            continue
+        with h5py.File(p, "r") as f:
+            x, fx, fz = (f["history"][k][()] for k in ("x_m", "spindle_fx_n", "spindle_fz_n"))
+        lab = ", ".join(f"{k.split('.')[-1]}={r[k]}" for k in keys)
+        axs[0].plot(x, fz, lw=0.8, label=lab)
+        axs[1].plot(x, fx, lw=0.8, label=lab)
+    axs[0].set_ylabel("spindle Fz (N)")
+    axs[1].set_ylabel("spindle Fx (N)")
+    axs[1].set_xlabel("travel x (m)")
+    axs[0].legend(fontsize=8)
+    return [(save_figure(fig, rep / "sweep_histories.png"),
+             "Vertical and longitudinal spindle forces of every point (P Figs 4-6 for cleats)")]
+
+
 def build_sweep_report(root: Path, keys: list[str], rows: list[dict]) -> Path:
     import matplotlib
 
@@ -73,6 +102,7 @@ def build_sweep_report(root: Path, keys: list[str], rows: list[dict]) -> Path:
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
         figs.append((save_figure(fig, rep / fname), cap + "; bars: spread over seeds."))
+    figs += _history_overlay(rows, keys, rep)
     cols = keys + ["rr_effective_n", "crr_effective", "rr_signed_mean_n", "flat_length_m", "wall_s", "status"]
     body = table(cols, [[r.get(c, "") if r.get(c) is not None else "" for c in cols] for r in rows])
     body += "<h2>Bosch handbook rolling-resistance coefficients (P Table 4), car tyres</h2>"
