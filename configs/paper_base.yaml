@@ -6,7 +6,7 @@ extends: materials_default.yaml
 tyre:
   size: 235/60R18
   inflation_kpa: 200
-  mesh: {circumferential_elements: 90, tread_layers: 2, sidewall_layers: 2, target_size_mm: 8}
+  mesh: {circumferential_elements: 90, tread_layers: 2, sidewall_layers: 2, target_size_mm: 8, min_layer_mm: 2.0}
 vehicle:
   speed_kmh: 30
   chassis_mass_kg: 306

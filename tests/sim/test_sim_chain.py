@@ -79,3 +79,32 @@ def test_interrupt_and_resume_match_uninterrupted(upstream, tmp_path):
         for k in ("time_s", "x_m", "spindle_fx_n", "spindle_fz_n", "rim_angle_rad"):
             np.testing.assert_array_equal(fa["history"][k][()], fb["history"][k][()])
         np.testing.assert_array_equal(fa["history/energy/total_j"][()], fb["history/energy/total_j"][()])
+
+
+def test_cleat_force_peaks_grow_with_height(upstream, tmp_path):
+    """The paper's validation (P Figs 4-6) on the tiny tyre: a 25 mm wide cleat, 30 km/h;
+    the vertical and longitudinal spindle force peaks grow with the cleat height and Fx
+    swings both ways (the tyre is pushed back climbing the cleat, forward coming off it).
+
+    Node-to-surface contact sees the cleat only through tread nodes, so the tread node spacing
+    must be below the cleat width: 96 sectors give 24 mm against the 25 mm cleat."""
+    _, run = upstream
+    peaks = {}
+    for h in (10, 25):
+        cfg = load_config(ROOT / "configs" / "tiny.yaml", [
+            "road.profile=cleat", f"road.cleat.height_mm={h}", "vehicle.speed_kmh=30",
+            "tyre.mesh.circumferential_elements=96",
+            "road.calc_revolutions=0.25", "road.transition_length_m=0.0", "road.run_out_m=0.0"])
+        d = tmp_path / f"c{h}"
+        _copy_upstream(run, d)
+        for st in ("build-mesh", "gen-road", "simulate"):
+            execute(BY_NAME[st], cfg, d, force=True)
+        with h5py.File(d / "sim.h5") as f:
+            x = f["history/x_m"][()]
+            fz = f["history/spindle_fz_n"][()]
+            fx = f["history/spindle_fx_n"][()]
+            on = x > 0.2  # after the rolling start has settled, around the cleat at 0.3 m
+            peaks[h] = (fz[on].max() - 3000.0, fx[on].max(), fx[on].min())
+    assert peaks[25][0] > peaks[10][0] > 0
+    assert peaks[25][1] > peaks[10][1] > 0
+    assert peaks[25][2] < peaks[10][2] < 0

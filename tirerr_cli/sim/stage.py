@@ -213,7 +213,8 @@ class SimulationRun:
         R_u = self.meta["unloaded_radius_m"] + 0.5e-3  # axle height over the datum, unloaded
         delta = R_u - R_l
         e = m.energies()
-        fz_contact = float(self.pre_hist["contact_fz"][-1][-1]) if self.pre_hist.get("contact_fz") else float("nan")
+        fz_hist = np.concatenate(self.pre_hist.get("contact_fz", [np.zeros(0)]))
+        fz_contact = float(fz_hist[-1]) if fz_hist.size else float("nan")
         x = m.positions
         tn = self.fac.tread_nodes
         road_z = self.fac.road_polyline(datum).height(x[tn, 0])
