@@ -56,7 +56,15 @@ def test_simulate_contract_and_checks(upstream, tmp_path):
         om = h["rim_omega_rad_s"][()]
         r_roll = v / om[len(om) // 2:].mean()
         assert c["loaded_radius_m"] - 5e-3 < r_roll < c["unloaded_radius_m"] + 2e-3
-    assert (run / "frames.xdmf").is_file()
+    # frames.xdmf parses and every HDF5 path it names exists, with the frame count it states
+    import xml.etree.ElementTree as ET
+
+    items = [e for e in ET.parse(run / "frames.xdmf").getroot().iter("DataItem") if e.get("Format") == "HDF"]
+    assert items
+    for e in items:
+        fn, path = e.text.split(":")
+        with h5py.File(run / fn) as g:
+            assert list(g[path].shape) == [int(v) for v in e.get("Dimensions").split()], path
     assert not (run / "sim_checkpoint.npz").exists()
 
 

@@ -10,6 +10,16 @@ import numpy as np
 from ..artefacts import write_text
 
 
+def _slab_attribute(name: str, center: str, n: int, i: int, n_frames: int) -> str:
+    """A scalar field of frame i, read as a hyperslab of /frames/<name> (n_frames, n)."""
+    return f"""        <Attribute Name="{name}" AttributeType="Scalar" Center="{center}">
+          <DataItem ItemType="HyperSlab" Dimensions="{n}" Type="HyperSlab">
+            <DataItem Dimensions="3 2" Format="XML">{i} 0 1 1 1 {n}</DataItem>
+            <DataItem Dimensions="{n_frames} {n}" NumberType="Float" Precision="4" Format="HDF">sim.h5:/frames/{name}</DataItem>
+          </DataItem>
+        </Attribute>"""
+
+
 class FrameStore:
     def __init__(self):
         self.time_s: list[float] = []
@@ -73,18 +83,8 @@ class FrameStore:
             <DataItem Dimensions="{len(self.time_s)} {n_nodes} 3" NumberType="Float" Precision="4" Format="HDF">sim.h5:/frames/nodes_m</DataItem>
           </DataItem>
         </Geometry>
-        <Attribute Name="von_mises_pa" AttributeType="Scalar" Center="Cell">
-          <DataItem ItemType="HyperSlab" Dimensions="{n_hex}" Type="HyperSlab">
-            <DataItem Dimensions="3 2" Format="XML">{i} 0 1 1 1 {n_hex}</DataItem>
-            <DataItem Dimensions="{len(self.time_s)} {n_hex}" NumberType="Float" Precision="4" Format="HDF">sim.h5:/frames/von_mises_pa</DataItem>
-          </DataItem>
-        </Attribute>
-        <Attribute Name="penetration_m" AttributeType="Scalar" Center="Node">
-          <DataItem ItemType="HyperSlab" Dimensions="{n_nodes}" Type="HyperSlab">
-            <DataItem Dimensions="3 2" Format="XML">{i} 0 1 1 1 {n_nodes}</DataItem>
-            <DataItem Dimensions="{len(self.time_s)} {n_nodes}" NumberType="Float" Precision="4" Format="HDF">sim.h5:/frames/penetration_m</DataItem>
-          </DataItem>
-        </Attribute>
+{_slab_attribute("von_mises_pa", "Cell", n_hex, i, len(self.time_s))}
+{_slab_attribute("penetration_m", "Node", n_nodes, i, len(self.time_s))}
       </Grid>""")
         xml = (
             '<?xml version="1.0" ?>\n<Xdmf Version="3.0">\n  <Domain>\n'
