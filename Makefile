@@ -35,12 +35,14 @@ run: $(STAMP)
 	$(BIN)/tirerr run $(CONFIG)
 
 verify: $(STAMP)
-	$(BIN)/tirerr verify
+	$(BIN)/tirerr verify --json runs/verify.json
 
 ## make bench: solver (and stage) benchmarks, printing figures
 bench: $(STAMP)
 	$(BIN)/tirerr bench --json runs/bench.json
 	$(BIN)/python -m tirerr_cli.road.bench
+	@if [ -f runs/quickstart/road.h5 ]; then $(BIN)/python -m tirerr_cli.sim.bench runs/quickstart; \
+	  else echo "sim bench: run 'make run' first (it needs runs/quickstart)"; fi
 
 lint: $(STAMP)
 	$(BIN)/ruff check tirerr_cli tests

@@ -157,6 +157,7 @@ def run_cmd(
 def verify_cmd(
     case: Optional[List[str]] = typer.Option(None, "--case", help="Run only this case (repeatable)."),
     list_: bool = typer.Option(False, "--list", help="List the case names."),
+    json_out: Optional[Path] = typer.Option(None, "--json", help="Also write the rows as JSON (the run report shows runs/verify.json)."),
 ) -> None:
     """The built-in verification cases: a table; exit 1 if any fails."""
 
@@ -172,6 +173,10 @@ def verify_cmd(
             raise ConfigError(f"--case {unknown[0]}: unknown case; allowed: {', '.join(verify.CASES)}")
         rows = verify.run_cases(case or None)
         typer.echo(verify.format_table(rows))
+        if json_out:
+            from .artefacts import write_json
+
+            write_json(json_out, rows)
         if any(r["status"] != "PASS" for r in rows):
             raise typer.Exit(1)
 

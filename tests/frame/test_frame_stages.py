@@ -29,3 +29,21 @@ def test_missing_upstream_is_a_user_error(tmp_path):
     cfg = load_config(Path(__file__).resolve().parents[2] / "configs" / "tiny.yaml")
     with pytest.raises(ConfigError, match="fit-materials"):
         execute(BY_NAME["simulate"], cfg, tmp_path / "empty")
+
+
+def test_verify_json_feeds_the_report(tmp_path):
+    """`tirerr verify --case X --json F` writes the rows; the report shows them as a table."""
+    from typer.testing import CliRunner
+
+    from tirerr_cli.cli import app
+    from tirerr_cli.report.html import build_report
+
+    res = CliRunner().invoke(app, ["verify", "--case", "membrane_strip", "--json", str(tmp_path / "run" / "verify.json")])
+    assert res.exit_code == 0, res.output
+    assert "PASS" in res.output
+    (tmp_path / "c.yaml").write_text("name: r\n")
+    cfg = load_config(tmp_path / "c.yaml")
+    page = build_report(cfg, tmp_path / "run").read_text()
+    assert "Verification of the solver" in page and "membrane_strip" in page
+    res = CliRunner().invoke(app, ["verify", "--case", "nope"])
+    assert res.exit_code == 2 and "allowed" in res.output

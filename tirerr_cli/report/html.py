@@ -30,6 +30,7 @@ SECTION_MODULES = (
     ".road.report",
     ".sim.report",
     ".post.report",
+    ".report.verification",
 )
 
 

@@ -47,7 +47,8 @@ class RunProgress:
         kw = {"description": label} if label else {}
         self._bar.update(self._task, completed=min(done, self.total), rate=rate, **kw)
         now = time.perf_counter()
-        if self._plain and (now - self._last_line > 30.0 or done >= self.total):
+        moved = steps > self._steps0  # the first call only starts the clock
+        if self._plain and moved and (now - self._last_line > 30.0 or done >= self.total):
             self._last_line = now
             frac = max(done / self.total, 1e-9) if self.total else 1.0
             eta = (now - self._t0) * (1.0 - frac) / frac
