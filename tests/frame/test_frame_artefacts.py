@@ -34,7 +34,7 @@ def test_inputs_hash_depends_on_sections_files_and_upstream(tmp_path):
     data = tmp_path / "d.csv"
     data.write_text("a\n1\n")
     up = tmp_path / "up.h5"
-    with artefacts.open_artefact(up, "s", "u1", "") as f:
+    with artefacts.open_artefact(up, "s", "u1", ""):
         pass
     h0 = artefacts.inputs_sha256({"road": {"seed": 1}}, [data], [up])
     assert h0 == artefacts.inputs_sha256({"road": {"seed": 1}}, [data], [up])
@@ -42,6 +42,6 @@ def test_inputs_hash_depends_on_sections_files_and_upstream(tmp_path):
     data.write_text("a\n2\n")
     h1 = artefacts.inputs_sha256({"road": {"seed": 1}}, [data], [up])
     assert h1 != h0
-    with artefacts.open_artefact(up, "s", "u2", "") as f:
+    with artefacts.open_artefact(up, "s", "u2", ""):
         pass
     assert artefacts.inputs_sha256({"road": {"seed": 1}}, [data], [up]) != h1

@@ -144,7 +144,7 @@ def _write_fit(g: h5py.Group, f: FitResult) -> None:
     g.attrs["n_points"] = f.n_points
     g.attrs["rms_error_pa"] = f.rms_mpa * 1e6
     g.attrs["max_error_pa"] = f.max_err_mpa * 1e6
-    for m, (rms, mx, n) in f.mode_errors.items():
+    for m, (rms, mx, _n) in f.mode_errors.items():
         g.attrs[f"rms_error_pa_{m}"] = rms * 1e6
         g.attrs[f"max_error_pa_{m}"] = mx * 1e6
     g.attrs["mu0_pa"] = f.model.initial_shear_modulus(f.params) * 1e6

@@ -66,7 +66,7 @@ def section(cfg, run_dir: Path, fig_dir: Path):
     # Fig. 16: rim rotation
     fig, ax = plt.subplots(figsize=(8, 3.4))
     ax.plot(x, h["rim_angle_rad"] / (2 * np.pi), lw=1)
-    for lo, hi in res["revolution_bounds_m"]:
+    for _lo, hi in res["revolution_bounds_m"]:
         ax.axvline(hi, color="r", lw=0.8, ls="--")
     ax.axvline(res["calc_start_m"], color="k", lw=0.8)
     ax.set_xlabel("travel x (m)")

@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import validate
 from ..artefacts import read_config_yaml
+from ..config import validate
 from .inputs import load_materials, load_mesh, load_road
 from .tyre import PhaseSpec, TyreModelFactory
 

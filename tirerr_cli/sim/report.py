@@ -6,7 +6,6 @@ import json
 from pathlib import Path
 
 import h5py
-import numpy as np
 
 # PHYSICS §6 plausibility bands and the check limits
 BANDS = {

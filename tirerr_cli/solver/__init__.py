@@ -189,6 +189,6 @@ def _numba_cache_guard():
 
 _numba_cache_guard()
 
-from .model import Amplitude, Material, Model, Road, SolverBlowUp
+from .model import Amplitude, Material, Model, Road, SolverBlowUp  # noqa: E402 (after the cache guard)
 
 __all__ = ["Amplitude", "Material", "Model", "Road", "SolverBlowUp"]
