@@ -85,6 +85,8 @@ class SimulationRun:
     # ------------------------------------------------------------------ phases
     def run(self, resume: bool):
         state = None
+        if not resume and self.ckpt_path.is_file():
+            log.warning("%s exists: starting afresh (use --resume to continue from it)", self.ckpt_path)
         if resume:
             if not self.ckpt_path.is_file():
                 raise ConfigError(f"--resume: no checkpoint at {self.ckpt_path}; run without --resume")
