@@ -116,3 +116,16 @@ def test_cleat_force_peaks_grow_with_height(upstream, tmp_path):
     assert peaks[25][0] > peaks[10][0] > 0
     assert peaks[25][1] > peaks[10][1] > 0
     assert peaks[25][2] < peaks[10][2] < 0
+
+
+def test_step_cost_split_is_measured(upstream):
+    """The simulate benchmark (make bench) times the full tyre step, the step without road
+    contact and the rim + quarter-car kernel alone; the shares are fractions of the step."""
+    from tirerr_cli.sim.bench import run_bench
+
+    _, run = upstream
+    out = run_bench(run, n_steps=20)
+    assert out["step_s"] > 0 and out["rim_s"] > 0
+    assert 0.0 < out["rim_share"] < 1.0
+    assert out["contact_and_rim_share"] == pytest.approx(out["contact_share"] + out["rim_share"])
+    assert out["n_rim_nodes"] > 0 and out["n_contact_nodes"] > 0

@@ -1,5 +1,8 @@
-"""Cost of the tyre model's step, split: everything, without road contact, without the rim
-and quarter car (issue: contact and rim coupling must not cost more than 20 % of the step).
+"""Cost of the tyre model's step, split: everything, without road contact, and the rim and
+quarter-car update alone (issue: contact and rim coupling must not cost more than 20 % of the
+step).  The rim cannot be taken out of a running model (the tyre would fly off), so its kernel
+(`rigid_update`: gather of the slave-node forces, rigid-body and quarter-car integration,
+scatter of the slave motion) is timed by itself on the model's own arrays.
 
     python -m tirerr_cli.sim.bench RUN_DIR [n_steps]
 
@@ -28,6 +31,29 @@ def _time(model, n_steps: int) -> float:
     return (time.perf_counter() - t0) / n_steps
 
 
+def _time_rim(model, n_steps: int) -> float:
+    """Seconds per call of the rim + quarter-car kernel, on the model's arrays (it advances the
+    rigid bodies of a throw-away model: the timing is what matters here)."""
+    from ..solver.integrator import SC_DT, SC_DTPREV, SC_T
+    from ..solver.rigid import rigid_update
+
+    M, S = model._MA, model._ST
+
+    def once():
+        rigid_update(S.x, S.v, S.fn, M.m, M.mphys, M.am, M.grav, M.rb_ptr, M.rb_nodes, M.rb_d,
+                     M.rb_mass, M.rb_mown, M.rb_I0, M.rb_Iown, M.rb_dref, M.rb_code, M.rb_val,
+                     M.rb_amp, S.rb_xc, S.rb_vc, S.rb_R, S.rb_w, S.rb_ang, S.rb_vref, S.rb_out,
+                     M.qc_body, M.qc_mass, M.qc_k, M.qc_c, M.qc_L0, M.qc_fixed, S.qc_z, S.qc_v,
+                     S.qc_out, M.akind, M.apar, M.aoff, M.atab_t, M.atab_a, S.scal[SC_T],
+                     S.scal[SC_DT], S.scal[SC_DTPREV], S.rp)
+
+    once()
+    t0 = time.perf_counter()
+    for _ in range(n_steps):
+        once()
+    return (time.perf_counter() - t0) / n_steps
+
+
 def run_bench(run_dir: Path, n_steps: int = 1000) -> dict:
     import yaml
 
@@ -48,11 +74,16 @@ def run_bench(run_dir: Path, n_steps: int = 1000) -> dict:
     no_contact.set_road(fac.road_polyline(datum), np.zeros(0, np.int64))
     no_contact.set_dt(full.dt)
     t_nc = _time(no_contact, n_steps)
+    t_rim = _time_rim(full, n_steps)
     out.update(
         step_s=t_full,
         step_ns_per_element=t_full / out["n_hex"] * 1e9,
         step_without_contact_s=t_nc,
         contact_share=(t_full - t_nc) / t_full,
+        rim_s=t_rim,
+        rim_share=t_rim / t_full,
+        contact_and_rim_share=(t_full - t_nc + t_rim) / t_full,
+        n_rim_nodes=int(len(fac.rim_nodes)),
         threads=full.num_threads,
     )
     return out
