@@ -1,12 +1,14 @@
 # Paper-fidelity base (configs/paper/*.yaml extend this). Fidelity chosen so that one case
 # (flat + transition + 3 revolutions at 30 km/h) runs in under 30 minutes on 2 cores: the
-# section is refined over the quick-start (2 layers through tread and sidewall, 8 mm target
-# size) and 90 sectors put 3-4 elements in the footprint; no mass scaling (added mass 0).
+# section is refined over the quick-start (2 tread layers, 8 mm target size) and 90 sectors
+# put 3-4 elements in the footprint; no mass scaling (added mass 0). One element layer
+# outside the carcass: 2 would make 1.75 mm sidewall layers, under min_layer_mm = 2, and
+# the ~1.7x smaller time step would break the 30-minute budget.
 extends: materials_default.yaml
 tyre:
   size: 235/60R18
   inflation_kpa: 200
-  mesh: {circumferential_elements: 90, tread_layers: 2, sidewall_layers: 2, target_size_mm: 8, min_layer_mm: 2.0}
+  mesh: {circumferential_elements: 90, tread_layers: 2, sidewall_layers: 1, target_size_mm: 8, min_layer_mm: 2.0}
 vehicle:
   speed_kmh: 30
   chassis_mass_kg: 306

@@ -61,9 +61,18 @@ def make_section(cfg: Config) -> Section:
 
         return read_section(cfg.tyre.mesh.section_file, size.rim_diameter_mm)
     try:
-        return build_section(size, cfg.tyre.mesh)
+        sec = build_section(size, cfg.tyre.mesh)
     except SectionError as exc:
         raise ConfigError(str(exc)) from None
+    got, asked = sec.info["package_layers"], sec.info["sidewall_layers_requested"]
+    if got < asked:
+        # the user asked for a finer section than they get: say so (and why) rather than
+        # leave it to the mesh report
+        log.warning(
+            "tyre.mesh.sidewall_layers: %d asked, %d built: a layer would be thinner than "
+            "tyre.mesh.min_layer_mm = %g mm (sidewall %g mm / %d), so layers were merged",
+            asked, got, cfg.tyre.mesh.min_layer_mm, cfg.tyre.mesh.construction.sidewall_mm, asked)
+    return sec
 
 
 def read_materials(path: Path) -> tuple[dict, dict]:

@@ -30,7 +30,11 @@ class ContactCfg(Strict):
 class SimulationCfg(Strict):
     time_step_safety: float = Field(0.9, gt=0, le=1)
     target_dt_s: float | None = Field(None, gt=0)
-    hourglass_coefficient: float = Field(0.1, ge=0, le=1)
+    # Flanagan-Belytschko stiffness kappa (1 = exact pure bending of a cube).  0.5, not the
+    # 0.1 of metal crash models: at 0.1 the stiff apex compound, squeezed between main ply and
+    # turn-up, lets an hourglass zig-zag grow during inflation (~1 mm, AE/IE 12 %); at 0.5 it
+    # does not (issue notes give the study).
+    hourglass_coefficient: float = Field(0.5, ge=0, le=1)
     history_interval_s: float = Field(2e-4, gt=0)
     frame_interval_s: float = Field(0.02, gt=0)
     checkpoint_interval_s: float = Field(120.0, gt=0)
