@@ -164,3 +164,13 @@ def test_mass_scaling_reaches_target_and_reports():
 def test_smooth_ramp_amplitude():
     a = Amplitude.smooth_ramp(2.0, t_start=1.0)
     assert a(0.5) == 0.0 and a(3.5) == 1.0 and math.isclose(a(2.0), 0.5)
+
+
+def test_inv_cbrt_matches_the_library_cube_root():
+    """J^(-1/3) by the Newton path near J = 1 and the library path elsewhere, against numpy's
+    cube root (an independent implementation) to a few ulp, on both sides of the switch."""
+    from tirerr_cli.solver.constitutive import inv_cbrt
+
+    J = np.concatenate([np.linspace(0.85, 1.15, 30001), np.geomspace(1e-3, 1e3, 301), [0.9, 1.1]])
+    got = np.array([inv_cbrt(float(j)) for j in J])
+    assert np.max(np.abs(got * np.cbrt(J) - 1.0)) < 2e-15

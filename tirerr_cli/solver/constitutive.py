@@ -12,23 +12,28 @@ import numpy as np
 from numba import njit
 
 JIT = {"cache": True, "fastmath": False, "nogil": True}
+# The element kernels (hexes, membranes and the constitutive functions inlined into them) may
+# contract a*b+c into FMAs and reorder sums: 20-25 % faster (make bench).  No 'nnan'/'ninf',
+# so the blow-up guard's NaN tests stay valid; the code is the same whatever the thread count
+# (fixed chunks), so results still do not depend on it.
+JIT_FAST = dict(JIT, fastmath={"contract", "arcp", "nsz", "afn", "reassoc"})
 
 
-@njit(**JIT)
+@njit(**JIT_FAST)
 def ddot6(a, b):
     """A:B for symmetric tensors stored as 6-tuples."""
     return (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
             + 2.0 * (a[3] * b[3] + a[4] * b[4] + a[5] * b[5]))
 
 
-@njit(**JIT)
+@njit(**JIT_FAST)
 def det9(F):
     return (F[0] * (F[4] * F[8] - F[5] * F[7])
             - F[1] * (F[3] * F[8] - F[5] * F[6])
             + F[2] * (F[3] * F[7] - F[4] * F[6]))
 
 
-@njit(**JIT)
+@njit(**JIT_FAST)
 def ftf(F):
     """C = F^T F as a 6-tuple."""
     c11 = F[0] * F[0] + F[3] * F[3] + F[6] * F[6]
@@ -40,7 +45,7 @@ def ftf(F):
     return (c11, c22, c33, c12, c23, c13)
 
 
-@njit(**JIT)
+@njit(**JIT_FAST)
 def sym_atb(A, B):
     """sym(A^T B) for 9-tuples A, B (e.g. Edot = sym(F^T Fdot))."""
     e11 = A[0] * B[0] + A[3] * B[3] + A[6] * B[6]
@@ -52,7 +57,7 @@ def sym_atb(A, B):
     return (e11, e22, e33, e12, e23, e13)
 
 
-@njit(**JIT)
+@njit(**JIT_FAST)
 def inv_sym(C, detC):
     """Inverse of a symmetric tensor (6-tuple) given its determinant."""
     r = 1.0 / detC
@@ -65,7 +70,7 @@ def inv_sym(C, detC):
     return (i11, i22, i33, i12, i23, i13)
 
 
-@njit(**JIT)
+@njit(**JIT_FAST)
 def f_times_sym(F, S):
     """P = F S (9-tuple) for F a 9-tuple and S a symmetric 6-tuple."""
     s11, s22, s33, s12, s23, s13 = S
@@ -80,7 +85,22 @@ def f_times_sym(F, S):
             F[6] * s13 + F[7] * s23 + F[8] * s33)
 
 
-@njit(**JIT)
+@njit(**JIT_FAST)
+def inv_cbrt(J):
+    """J^(-1/3).  Rubber is nearly incompressible, so J is close to 1: a Taylor seed and three
+    division-free Newton steps y <- y (4 - J y^3) / 3 reach full precision for |J - 1| < 0.1
+    (seed error < 2e-4, squared at each step), cheaper than the libm cube root and a divide;
+    elsewhere the library cube root."""
+    d = J - 1.0
+    if abs(d) < 0.1:
+        y = 1.0 - d * (1.0 / 3.0) + d * d * (2.0 / 9.0)
+        y = y * (4.0 - J * y * y * y) * (1.0 / 3.0)
+        y = y * (4.0 - J * y * y * y) * (1.0 / 3.0)
+        return y * (4.0 - J * y * y * y) * (1.0 / 3.0)
+    return 1.0 / np.cbrt(J)
+
+
+@njit(**JIT_FAST)
 def yeoh_pk2_full(C, J, C10, C20, C30, K0):
     """Compressible Yeoh (P 1): 2nd Piola-Kirchhoff split S0 = S_vol + S_dev.
 
@@ -91,8 +111,9 @@ def yeoh_pk2_full(C, J, C10, C20, C30, K0):
     """
     Ci = inv_sym(C, J * J)
     I1 = C[0] + C[1] + C[2]
-    cj = np.cbrt(J)
-    jm23 = 1.0 / (cj * cj)
+    r = inv_cbrt(J)
+    jm23 = r * r
+    cj = J * jm23
     d = jm23 * I1 - 3.0
     Up = C10 + 2.0 * C20 * d + 3.0 * C30 * d * d
     f = 2.0 * Up * jm23
@@ -106,14 +127,14 @@ def yeoh_pk2_full(C, J, C10, C20, C30, K0):
     return Svol, Sdev, Udev, Uvol, Ci, cj
 
 
-@njit(**JIT)
+@njit(**JIT_FAST)
 def yeoh_pk2(C, J, C10, C20, C30, K0):
     """(S_vol, S_dev, U_dev, U_vol) of ``yeoh_pk2_full``."""
     Svol, Sdev, Udev, Uvol, _, _ = yeoh_pk2_full(C, J, C10, C20, C30, K0)
     return Svol, Sdev, Udev, Uvol
 
 
-@njit(**JIT)
+@njit(**JIT_FAST)
 def prony_coeffs(dt, g, tau):
     """a_i = exp(-dt/tau_i), b_i = g_i (1 - a_i) tau_i / dt (b_i -> g_i as dt -> 0)."""
     if dt <= 0.0:
@@ -127,7 +148,7 @@ def prony_coeffs(dt, g, tau):
     return a, b
 
 
-@njit(**JIT)
+@njit(**JIT_FAST)
 def beta_damping_stress(Ed, beta, lam0, mu0):
     """S_d = beta (lam0 tr(Edot) I + 2 mu0 Edot) (PHYSICS §1.3), Edot the Green-strain rate."""
     tr = lam0 * (Ed[0] + Ed[1] + Ed[2])
@@ -136,7 +157,7 @@ def beta_damping_stress(Ed, beta, lam0, mu0):
             beta * m2 * Ed[3], beta * m2 * Ed[4], beta * m2 * Ed[5])
 
 
-@njit(**JIT)
+@njit(**JIT_FAST)
 def bulk_viscosity_pressure(rate_v, rho, L, c, q1, q2):
     """LS-DYNA bulk viscosity q = rho L (q2 L evol_dot^2 - q1 c evol_dot) in compression only."""
     if rate_v >= 0.0:

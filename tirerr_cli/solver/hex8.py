@@ -32,6 +32,7 @@ from numba import njit, prange
 
 from .constitutive import (
     JIT,
+    JIT_FAST,
     beta_damping_stress,
     bulk_viscosity_pressure,
     ddot6,
@@ -165,10 +166,13 @@ def char_lengths_current(x, conn, out):
         out[e] = char_length_current(x, conn, e)
 
 
-@njit(parallel=True, **JIT)
-def hex_forces(x, v, conn, dN, V0, hX, khg, H, S0old, chunk_lo, chunk_hi, chunk_mat,
+@njit(parallel=True, **JIT_FAST)
+def hex_forces(x, v, conn, dN, V0, L0, hX, khg, H, S0old, chunk_lo, chunk_hi, chunk_mat,
                matp, prony_g, prony_tau, dt_prev, slots, partial, minJ, minJ_e, update_history):
     """Internal forces of all hexes at x^n (rates from v^{n-1/2}) into ``slots``.
+
+    ``L0`` = V0^(1/3), precomputed: the bulk-viscosity length would otherwise cost a cube
+    root per compressing element and step.
 
     slots[8e+a] = -f_int_a (force on the node).  Per chunk (fixed element ranges, so the
     result is independent of the thread count) ``partial[c]`` receives: elastic stored
@@ -391,7 +395,7 @@ def hex_forces(x, v, conn, dN, V0, hX, khg, H, S0old, chunk_lo, chunk_hi, chunk_
             if q1 > 0.0 or q2 > 0.0:
                 rate_v = ddot6(Ci, Ed)          # tr(D) = C^-1 : Edot = Jdot / J
                 if rate_v < 0.0:
-                    L = np.cbrt(vol0) * cj      # current (V0 J)^(1/3)
+                    L = L0[e] * cj              # current (V0 J)^(1/3); L0 = V0^(1/3)
                     q = bulk_viscosity_pressure(rate_v, rho / J, L, cd, q1, q2)
                     qJ = q * J
                     Sd = (Sd[0] - qJ * Ci[0], Sd[1] - qJ * Ci[1], Sd[2] - qJ * Ci[2],

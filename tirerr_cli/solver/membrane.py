@@ -19,7 +19,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .constitutive import JIT
+from .constitutive import JIT_FAST
 
 QXI = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=np.float64)
 MP_EL = 0
@@ -85,7 +85,7 @@ def reference_data(X, quads, direction=None, angle_deg=None):
     return {"d": d, "w": w, "mass_w": mw, "a0": a0, "area": w.sum(1)}
 
 
-@njit(parallel=True, **JIT)
+@njit(parallel=True, **JIT_FAST)
 def membrane_forces(x, mconn, md, mw, mlayer, lay_k, lay_cf, chunk_lo, chunk_hi, slot0,
                     slots, partial):
     """Cord forces into slots[slot0 + 4m + a]; partial[c, 0] = stored cord energy (state)."""

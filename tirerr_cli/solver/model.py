@@ -659,6 +659,7 @@ class Model:
         d = {
             "conn": np.ascontiguousarray(self._hconn, dtype=np.int32),
             "dN": _f64(self._href["dN"], (8, 3)), "V0": _f64(self._href["V0"]),
+            "L0": _f64(np.cbrt(self._href["V0"])),
             "hX": _f64(self._href["hX"], (4, 3)), "khg": _f64(self._khg),
             "h_lo": self._h_lo, "h_hi": self._h_hi, "h_mat": self._h_mat, "matp": _f64(self._matp),
             "prony_g": _f64(self._pg), "prony_tau": _f64(self._ptau),
