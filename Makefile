@@ -9,7 +9,7 @@ SURFACES ?= smooth_runway rough_runway
 SWEEP_BASE ?= configs/quickstart.yaml
 PYTEST_ARGS ?=
 
-.PHONY: test test-fast run bench lint clean verify sweep paper install
+.PHONY: test test-fast run bench lint clean verify sweep paper cleats install
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -59,6 +59,10 @@ $(SWEEP_POINTS): sweep-%: $(STAMP)
 ## make paper: the paper's whole study into one sweep report
 paper: $(STAMP)
 	$(BIN)/tirerr sweep configs/sweeps/paper.yaml
+
+## make cleats: the cleat validation (P Figs 4-6) on the paper mesh
+cleats: $(STAMP)
+	$(BIN)/tirerr sweep configs/sweeps/cleats_paper.yaml
 
 clean:
 	rm -rf runs/* build *.egg-info .pytest_cache .ruff_cache
