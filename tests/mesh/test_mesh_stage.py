@@ -204,3 +204,21 @@ def test_config_error_type():
         from tirerr_cli.config import validate
 
         validate({"tyre": {"mesh": {"construction": {"apex_height_mm": 5}}}})
+
+
+def test_merged_sidewall_layers_are_announced(run_dir):
+    """Two sidewall layers of 3.5 mm / 2 = 1.75 mm are under min_layer_mm = 2: the section is
+    built with one, and the stage says so naming the key (rather than silently)."""
+    res = _run(run_dir, "tyre.mesh.sidewall_layers=2", "tyre.mesh.min_layer_mm=2.0",
+               "tyre.mesh.target_size_mm=12", "tyre.mesh.circumferential_elements=24")
+    assert res.exit_code == 0, res.output
+    out = " ".join(res.output.split())  # rich may wrap long lines
+    assert "tyre.mesh.sidewall_layers: 2 asked, 1 built" in out, out
+    with h5py.File(run_dir / "mesh.h5", "r") as f:
+        assert f["section"].attrs["package_layers"] == 1
+    res = _run(run_dir, "tyre.mesh.sidewall_layers=2", "tyre.mesh.min_layer_mm=1.0",
+               "tyre.mesh.target_size_mm=12", "tyre.mesh.circumferential_elements=24", "name=m2")
+    assert res.exit_code == 0, res.output
+    assert "asked" not in res.output
+    with h5py.File(run_dir / "mesh.h5", "r") as f:
+        assert f["section"].attrs["package_layers"] == 2
