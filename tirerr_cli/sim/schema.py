@@ -30,11 +30,13 @@ class ContactCfg(Strict):
 class SimulationCfg(Strict):
     time_step_safety: float = Field(0.9, gt=0, le=1)
     target_dt_s: float | None = Field(None, gt=0)
-    # Flanagan-Belytschko stiffness kappa (1 = exact pure bending of a cube).  0.5, not the
+    # Flanagan-Belytschko stiffness kappa (1 = exact pure bending of a cube).  0.25, not the
     # 0.1 of metal crash models: at 0.1 the stiff apex compound, squeezed between main ply and
-    # turn-up, lets an hourglass zig-zag grow during inflation (~1 mm, AE/IE 12 %); at 0.5 it
-    # does not (issue notes give the study).
-    hourglass_coefficient: float = Field(0.5, ge=0, le=1)
+    # turn-up, lets an hourglass zig-zag grow during inflation (~1 mm, AE/IE 12 % on the paper
+    # mesh); 0.25 and 0.5 suppress it (AE/IE 1.1 % and 1.8 % after inflation), and on a
+    # one-layer mesh, where bending goes through this stiffness, AE grows with kappa (0.5 gave
+    # 5 % on the quick-start), so the smaller stable value (issue notes give the study).
+    hourglass_coefficient: float = Field(0.25, ge=0, le=1)
     history_interval_s: float = Field(2e-4, gt=0)
     frame_interval_s: float = Field(0.02, gt=0)
     checkpoint_interval_s: float = Field(120.0, gt=0)
