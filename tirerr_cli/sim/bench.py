@@ -33,7 +33,9 @@ def _time(model, n_steps: int) -> float:
 
 def _time_rim(model, n_steps: int) -> float:
     """Seconds per call of the rim + quarter-car kernel, on the model's arrays (it advances the
-    rigid bodies of a throw-away model: the timing is what matters here)."""
+    rigid bodies of a throw-away model: the timing is what matters here).  Each call from
+    Python adds the dispatch overhead that the compiled time loop does not pay, so this is
+    an upper bound of the share."""
     from ..solver.integrator import SC_DT, SC_DTPREV, SC_T
     from ..solver.rigid import rigid_update
 
