@@ -36,18 +36,12 @@ def _time_rim(model, n_steps: int) -> float:
     rigid bodies of a throw-away model: the timing is what matters here).  Each call from
     Python adds the dispatch overhead that the compiled time loop does not pay, so this is
     an upper bound of the share."""
-    from ..solver.integrator import SC_DT, SC_DTPREV, SC_T
-    from ..solver.rigid import rigid_update
+    from ..solver.integrator import SC_DT, SC_DTPREV, SC_T, rim_update
 
     M, S = model._MA, model._ST
 
     def once():
-        rigid_update(S.x, S.v, S.fn, M.m, M.mphys, M.am, M.grav, M.rb_ptr, M.rb_nodes, M.rb_d,
-                     M.rb_mass, M.rb_mown, M.rb_I0, M.rb_Iown, M.rb_dref, M.rb_code, M.rb_val,
-                     M.rb_amp, S.rb_xc, S.rb_vc, S.rb_R, S.rb_w, S.rb_ang, S.rb_vref, S.rb_out,
-                     M.qc_body, M.qc_mass, M.qc_k, M.qc_c, M.qc_L0, M.qc_fixed, S.qc_z, S.qc_v,
-                     S.qc_out, M.akind, M.apar, M.aoff, M.atab_t, M.atab_a, S.scal[SC_T],
-                     S.scal[SC_DT], S.scal[SC_DTPREV], S.rp)
+        rim_update(M, S, S.scal[SC_T], S.scal[SC_DT], S.scal[SC_DTPREV])
 
     once()
     t0 = time.perf_counter()

@@ -75,6 +75,16 @@ STATUS_OK, STATUS_NAN, STATUS_ENERGY, STATUS_INVERTED = 0, 1, 2, 3
 
 
 @njit(**JIT)
+def rim_update(M, S, t, dt, dtp):
+    """Rigid bodies (the rim) and quarter cars of one step (also timed alone by sim/bench.py)."""
+    rigid_update(S.x, S.v, S.fn, M.m, M.mphys, M.am, M.grav, M.rb_ptr, M.rb_nodes, M.rb_d,
+                 M.rb_mass, M.rb_mown, M.rb_I0, M.rb_Iown, M.rb_dref, M.rb_code, M.rb_val,
+                 M.rb_amp, S.rb_xc, S.rb_vc, S.rb_R, S.rb_w, S.rb_ang, S.rb_vref, S.rb_out,
+                 M.qc_body, M.qc_mass, M.qc_k, M.qc_c, M.qc_L0, M.qc_fixed, S.qc_z, S.qc_v,
+                 S.qc_out, M.akind, M.apar, M.aoff, M.atab_t, M.atab_a, t, dt, dtp, S.rp)
+
+
+@njit(**JIT)
 def step(M, S):
     """Advance the model by one step.  Returns (status, worst node, worst element)."""
     t = S.scal[SC_T]
@@ -103,11 +113,7 @@ def step(M, S):
         contact_forces(S.x, S.v, M.cnodes, M.ckn, M.ccn, M.ckt, M.fpar[FP_MU], M.fpar[FP_X0],
                        M.fpar[FP_DX], M.road_z, M.ipar[IP_MSEARCH], dtp, S.ut, S.fold, S.gap,
                        M.c_lo, M.c_hi, S.fn, S.cp)
-    rigid_update(S.x, S.v, S.fn, M.m, M.mphys, M.am, M.grav, M.rb_ptr, M.rb_nodes, M.rb_d,
-                 M.rb_mass, M.rb_mown, M.rb_I0, M.rb_Iown, M.rb_dref, M.rb_code, M.rb_val,
-                 M.rb_amp, S.rb_xc, S.rb_vc, S.rb_R, S.rb_w, S.rb_ang, S.rb_vref, S.rb_out,
-                 M.qc_body, M.qc_mass, M.qc_k, M.qc_c, M.qc_L0, M.qc_fixed, S.qc_z, S.qc_v,
-                 S.qc_out, M.akind, M.apar, M.aoff, M.atab_t, M.atab_a, t, dt, dtp, S.rp)
+    rim_update(M, S, t, dt, dtp)
     node_update(S.x, S.v, S.fn, M.m, M.mphys, M.am, M.grav, M.node_rb, M.bc_code, M.bc_val,
                 M.bc_amp, M.bc_group, M.akind, M.apar, M.aoff, M.atab_t, M.atab_a, t, dt, dtp,
                 M.n_lo, M.n_hi, S.npart, S.react, S.bad_node)
