@@ -165,6 +165,7 @@ def _numba_cache_guard():
     kernel compiled into ``advance`` from another module would go stale silently (and may
     crash).  Hash the kernel modules; if they changed, drop this package's cache files."""
     import hashlib
+    import os
     import pathlib
     here = pathlib.Path(__file__).parent
     h = hashlib.sha256()
@@ -173,6 +174,8 @@ def _numba_cache_guard():
     for f in sorted(here / (k + ".py") for k in kernels):
         h.update(f.name.encode())
         h.update(f.read_bytes())
+    # the SLP vectoriser switch changes the generated code too (constitutive.py)
+    h.update(os.environ.get("NUMBA_SLP_VECTORIZE", "default").encode())
     digest = h.hexdigest()
     cache = here / "__pycache__"
     stamp = cache / "tirerr_solver_sources.sha256"

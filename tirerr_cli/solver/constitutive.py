@@ -7,9 +7,19 @@ numpy arrays for tests and post-processing.
 """
 
 import math
+import os
 
+import numba
 import numpy as np
 from numba import njit
+
+# LLVM's SLP (straight-line) vectoriser packs the kernels' independent 3-, 6- and 9-wide
+# tuple arithmetic into SIMD registers: the hex kernel runs 15-20 % faster (same-process
+# A/B on 50 000 hexes, 1 thread).  numba leaves it off by default (compile time).  It is
+# read at every compilation, so setting it here, where every solver module gets its JIT
+# options, covers all of them; an explicit NUMBA_SLP_VECTORIZE in the environment wins.
+if "NUMBA_SLP_VECTORIZE" not in os.environ:
+    numba.config.SLP_VECTORIZE = 1
 
 JIT = {"cache": True, "fastmath": False, "nogil": True}
 # The element kernels (hexes, membranes and the constitutive functions inlined into them) may
