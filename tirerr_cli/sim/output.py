@@ -82,7 +82,8 @@ def _write(f: h5py.File, sr, failed: str | None) -> None:
     f.attrs["meta_json"] = json.dumps(meta, default=float)
     checks = f.create_group("checks")
     for k in ("unloaded_radius_m", "loaded_radius_m", "static_deflection_m", "static_contact_force_n",
-              "vertical_stiffness_n_per_m", "footprint_length_m", "initial_rolling_radius_m",
+              "vertical_stiffness_n_per_m", "footprint_length_m", "footprint_node_spacing_m",
+              "initial_rolling_radius_m",
               "rolling_start_energy_j", "dt_estimate_s", "inflated_outer_diameter_m"):
         if k in meta:
             checks.attrs[k] = float(meta[k])

@@ -221,10 +221,13 @@ class SimulationRun:
         road_z = self.fac.road_polyline(datum).height(x[tn, 0])
         inside = x[tn, 2] <= road_z + 0.2e-3
         fp = float(np.ptp(x[tn[inside], 0])) if inside.any() else 0.0
+        # the extent of the touching nodes is a lower bound: each edge of the true patch lies
+        # somewhere before the next (free) node, so the patch is fp .. fp + 2 s long
+        spacing = 2.0 * np.pi * R_l / self.cfg.tyre.mesh.circumferential_elements
         self.meta.update(
             loaded_radius_m=R_l, static_deflection_m=delta, static_contact_force_n=fz_contact,
             vertical_stiffness_n_per_m=fz_contact / delta if delta > 0 else float("nan"),
-            footprint_length_m=fp, total_end_load_j=float(e["total_j"]),
+            footprint_length_m=fp, footprint_node_spacing_m=float(spacing), total_end_load_j=float(e["total_j"]),
         )
         # rolling start: rigid rotation about the axle at v / R. R is only a starting guess
         # (free rolling finds its own radius within a few revolutions): loaded radius + δ/3.
