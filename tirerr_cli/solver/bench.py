@@ -106,6 +106,7 @@ def run_bench(n_elements=50000, threads=2, n_kernel=20, n_steps=20, measure_comp
                "threads": int(threads), "compile_s": compile_s, "first_run_call_s": first_call_s,
                "build_s": t_build, "dt_estimate_s": t_dt,
                "dt": m.dt,
+               "slp_vectorize": bool(numba.config.SLP_VECTORIZE),  # which build was timed
                "kernel_ns_per_element_cycle": t_kernel / E * 1e9,
                "step_ns_per_element_cycle": t_step1 / E * 1e9}
     nt = min(int(threads), nthreads_max)

@@ -14,8 +14,8 @@ import numpy as np
 from numba import njit
 
 # LLVM's SLP (straight-line) vectoriser packs the kernels' independent 3-, 6- and 9-wide
-# tuple arithmetic into SIMD registers: the hex kernel runs 15-20 % faster (same-process
-# A/B on 50 000 hexes, 1 thread).  numba leaves it off by default (compile time).  It is
+# tuple arithmetic into SIMD registers: the hex kernel runs 15-25 % faster (A/B on
+# 50 000 hexes, 1 thread, `tirerr bench` with NUMBA_SLP_VECTORIZE=0 / unset).  numba leaves it off by default (compile time).  It is
 # read at every compilation, so setting it here, where every solver module gets its JIT
 # options, covers all of them; an explicit NUMBA_SLP_VECTORIZE in the environment wins.
 if "NUMBA_SLP_VECTORIZE" not in os.environ:
