@@ -31,9 +31,10 @@ def check_rows(c: dict, attrs: dict) -> list[list]:
         if "footprint_node_spacing_m" in c:
             # node resolution: the patch's edges lie between the last touching and the next node
             s = c["footprint_node_spacing_m"] * 1e3
-            rows.append(["1. footprint length bounds (mm)", f"{fp:.0f} - {fp + 2 * s:.0f} (tread nodes every {s:.0f} mm)",
-                         "overlaps band" if fp <= BANDS["footprint_length_mm"][1] and fp + 2 * s
-                         >= BANDS["footprint_length_mm"][0] else "outside band"])
+            fp_hi = fp + 2 * s
+            lo, hi = BANDS["footprint_length_mm"]
+            rows.append(["1. footprint length bounds (mm)", f"{fp:.0f} - {fp_hi:.0f} (tread nodes every {s:.0f} mm)",
+                         "overlaps band" if fp <= hi and fp_hi >= lo else "outside band"])
     if "rolling_radius_m" in c:
         rr, rl, ru = c["rolling_radius_m"], c["loaded_radius_m"], c["unloaded_radius_m"]
         ok = rl < rr < ru
