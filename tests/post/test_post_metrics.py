@@ -72,3 +72,35 @@ def test_steady_length_of_a_running_mean():
     s = metrics.steady_length(x, rr, 0.0, 0.05)
     # |rr - rr_final| <= 5 % of rr_final where exp(-x/2) <= 0.05 (plus exp(-10) of final)
     assert s == pytest.approx(-2 * np.log(0.05 * (1 - np.exp(-10)) + np.exp(-10)), abs=0.02)
+
+
+def test_folded_normal_mean_closed_forms_and_sampling():
+    """E|X| of N(0, s^2) is s sqrt(2/pi) (exact); |mu| >> s gives |mu|; and a large Gaussian
+    sample agrees with the formula (independent Monte Carlo check, 0.5 %)."""
+    assert metrics.folded_normal_mean(0.0, 3.0) == pytest.approx(3.0 * np.sqrt(2 / np.pi), rel=1e-14)
+    assert metrics.folded_normal_mean(-50.0, 1.0) == pytest.approx(50.0, rel=1e-12)
+    rng = np.random.default_rng(4)
+    mu, sd = 20.0, 470.0
+    s = rng.normal(mu, sd, 400_000)
+    assert metrics.folded_normal_mean(mu, sd) == pytest.approx(np.abs(s).mean(), rel=5e-3)
+
+
+def test_fluctuation_finds_the_tone_and_the_abs_mean():
+    """A 22 Hz tone plus noise about a 15 N mean: the PSD peak is within one bin of 22 Hz; for
+    Gaussian noise alone the |Fx| metric (sum |Fx||dx| / L) equals the folded-normal mean."""
+    rng = np.random.default_rng(5)
+    fs, T, v = 5000.0, 0.8, 8.33
+    t = np.arange(0.0, T, 1 / fs)
+    x = v * t
+    fx = 15.0 + 300.0 * np.sin(2 * np.pi * 22.0 * t) + 50.0 * rng.standard_normal(t.size)
+    fl = metrics.fluctuation(t, x, fx, x[0], x[-1])
+    assert abs(fl["peak_frequency_hz"] - 22.0) <= fl["psd_resolution_hz"]
+    assert fl["std"] == pytest.approx(np.sqrt(300.0**2 / 2 + 50.0**2), rel=0.03)
+    t = np.arange(0.0, 20.0, 1 / fs)
+    x = v * t
+    fx = 20.0 + 470.0 * rng.standard_normal(t.size)
+    fl = metrics.fluctuation(t, x, fx, x[0], x[-1])
+    rr = metrics.rr_over(x, metrics.energy_abs_fx(x, fx), x[0], x[-1])
+    assert fl["gaussian_abs_mean"] == pytest.approx(rr, rel=0.01)
+    with pytest.raises(ValueError):
+        metrics.fluctuation(t, x, fx, 1e6, 2e6)

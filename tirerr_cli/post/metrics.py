@@ -141,3 +141,51 @@ def steady_length(x_run: np.ndarray, rr_run: np.ndarray, x0: float, tol: float =
     if bad[-1] == len(rr_run) - 1:
         return float("nan")
     return float(x_run[bad[-1] + 1] - x0)
+
+
+def folded_normal_mean(mu: float, sigma: float) -> float:
+    """E|X| for X ~ N(mu, sigma^2) (the folded normal):
+    sigma sqrt(2/pi) exp(-mu^2 / 2 sigma^2) + mu (1 - 2 Phi(-mu/sigma))."""
+    from scipy.special import ndtr
+
+    if sigma <= 0.0:
+        return abs(mu)
+    z = mu / sigma
+    return float(sigma * np.sqrt(2.0 / np.pi) * np.exp(-0.5 * z * z) + mu * (1.0 - 2.0 * ndtr(-z)))
+
+
+def fluctuation(t_s: np.ndarray, x_m: np.ndarray, y: np.ndarray, x0: float, x1: float,
+                nperseg: int = 2048) -> dict:
+    """How much a history y (e.g. the spindle force Fx) fluctuates over the travel window [x0, x1].
+
+    Returns the mean and standard deviation of y, the mean |y| that a Gaussian signal of that
+    mean and deviation would have (``folded_normal_mean``), and the frequency of the largest
+    peak of the Welch PSD of y - mean (DC bin excluded; resolution fs / nperseg).  On a rough
+    road Fx is mostly a random force about a small mean, and the paper's metric
+    sum |Fx| |dx| / L (P 3-4) comes out close to the Gaussian |Fx|: it measures the size of
+    the fluctuation (set by the road and the tyre's modes), not the energy the tyre dissipates.
+    """
+    from scipy import signal
+
+    t = np.asarray(t_s, float)
+    x = np.asarray(x_m, float)
+    f = np.asarray(y, float)
+    sel = (x >= x0) & (x <= x1)
+    if sel.sum() < 16:
+        raise ValueError(f"fewer than 16 samples in [{x0}, {x1}]")
+    t, f = t[sel], f[sel]
+    mu = float(f.mean())
+    sd = float(f.std())
+    fs = 1.0 / float(np.median(np.diff(t)))
+    n = min(int(nperseg), f.size)
+    freq, psd = signal.welch(f - mu, fs=fs, nperseg=n)
+    k = int(np.argmax(psd[1:])) + 1
+    return {
+        "mean": mu,
+        "std": sd,
+        "gaussian_abs_mean": folded_normal_mean(mu, sd),
+        "peak_frequency_hz": float(freq[k]),
+        "psd_resolution_hz": float(fs / n),
+        "psd_f_hz": freq,
+        "psd": psd,
+    }

@@ -83,6 +83,10 @@ def compute(cfg, hist: dict, road: dict) -> dict:
     x_tr = float(road["flat_length_m"])
     xr, rr = metrics.rr_running(x, metrics.energy_abs_fx(x, fx), x_tr)
     trans_meas = metrics.steady_length(xr[xr <= hi], rr[xr <= hi], x_tr, 0.05)
+    try:
+        fl = metrics.fluctuation(hist["time_s"], x, fx, lo, hi)
+    except ValueError:  # too few history samples in the window for a spectrum
+        fl = dict.fromkeys(("std", "gaussian_abs_mean", "peak_frequency_hz", "psd_resolution_hz"), float("nan"))
 
     res = {
         "rr_effective_n": eff["rr_effective_n"],
@@ -101,6 +105,12 @@ def compute(cfg, hist: dict, road: dict) -> dict:
         "revolution_bounds_m": [list(b) for b in eff["revolution_bounds_m"]],
         "energy_per_m_j": energy_per_m,
         "energy_audit_relative_error": float(audit_err),
+        # the spindle-force fluctuation over the calculation revolutions: the paper's |Fx|
+        # metric is close to the mean |Fx| of a Gaussian force of this mean and deviation
+        "fx_std_n": fl["std"],
+        "fx_gaussian_abs_mean_n": fl["gaussian_abs_mean"],
+        "fx_peak_frequency_hz": fl["peak_frequency_hz"],
+        "fx_psd_resolution_hz": fl["psd_resolution_hz"],
         "fz_n": fz_n,
         "speed_kmh": v.speed_kmh,
         "wong_fr": metrics.wong_fr(v.speed_kmh),

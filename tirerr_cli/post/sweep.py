@@ -32,6 +32,8 @@ from ..schema_base import Strict
 log = logging.getLogger("tirerr")
 
 RESULT_KEYS = ("rr_effective_n", "crr_effective", "rr_signed_mean_n", "flat_length_m", "transition_length_m")
+# read into each row for the sweep report only: summary.csv keeps the contract's columns
+EXTRA_KEYS = ("crr_signed", "fx_std_n", "fx_gaussian_abs_mean_n", "fx_peak_frequency_hz")
 
 
 class SweepCfg(Strict):
@@ -99,12 +101,12 @@ def run_point(base: str, assign: dict, sets: list[str], out_dir: str, threads: i
     res_path = Path(out_dir) / "results.json"
     if proc.returncode == 0 and res_path.is_file():
         res = json.loads(res_path.read_text())
-        row.update({k: res.get(k) for k in RESULT_KEYS})
+        row.update({k: res.get(k) for k in RESULT_KEYS + EXTRA_KEYS})
         row["status"] = "ok"
     else:
         tail = (proc.stderr or proc.stdout or "").strip().splitlines()
         why = tail[-1] if tail else f"exit {proc.returncode}"
-        row.update({k: None for k in RESULT_KEYS})
+        row.update({k: None for k in RESULT_KEYS + EXTRA_KEYS})
         row["status"] = f"failed: {why}"[:300]
     row["wall_s"] = round(wall, 2)
     row["run_dir"] = str(out_dir)

@@ -10,7 +10,7 @@ import json
 import sys
 from pathlib import Path
 
-from .sweep import RESULT_KEYS, write_summary
+from .sweep import EXTRA_KEYS, RESULT_KEYS, write_summary
 from .sweep_report import build_sweep_report
 
 KEYS = ["vehicle.speed_kmh", "road.surface"]
@@ -26,7 +26,7 @@ def collect(root: Path) -> Path:
             continue
         res = json.loads(res_p.read_text())
         row = {"vehicle.speed_kmh": res["speed_kmh"], "road.surface": res["surface"]}
-        row.update({k: res.get(k) for k in RESULT_KEYS})
+        row.update({k: res.get(k) for k in RESULT_KEYS + EXTRA_KEYS})
         row.update(wall_s=None, status="ok")
         rows.append(row)
     path = write_summary(Path(root), KEYS, rows)

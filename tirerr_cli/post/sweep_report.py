@@ -85,6 +85,9 @@ def build_sweep_report(root: Path, keys: list[str], rows: list[dict]) -> Path:
         ("flat_length_m", "flat length (m)", "sweep_flat_length.png", "Flat length vs speed (P Fig. 13)"),
         ("rr_effective_n", "effective RR (N)", "sweep_rr.png", "Effective rolling resistance vs speed (P Fig. 17)"),
         ("crr_effective", "CRR", "sweep_crr.png", "CRR vs speed, with Wong's flat-road f_r (P Fig. 18, P 23)"),
+        ("crr_signed", "CRR from the signed mean Fx", "sweep_crr_signed.png",
+         "CRR from the signed mean Fx (the rig's work per metre over Fz, which the energy audit "
+         "supports) vs speed, with Wong's flat-road f_r"),
     ):
         cond_keys, ser = _series(rows, keys, metric)
         if not ser:
@@ -93,18 +96,31 @@ def build_sweep_report(root: Path, keys: list[str], rows: list[dict]) -> Path:
         for c, (sp, mean, lo, hi) in ser.items():
             lab = ", ".join(str(v) for v in c) or metric
             ax.errorbar(sp, mean, yerr=[mean - lo, hi - mean], marker="o", capsize=3, label=lab)
-        if metric == "crr_effective":
+        if metric in ("crr_effective", "crr_signed"):
             v = np.linspace(20, 100, 50)
             ax.plot(v, [metrics.wong_fr(s) for s in v], "k--", label="Wong flat road (P 23)")
-            ax.set_yscale("log")
+            if metric == "crr_effective":
+                ax.set_yscale("log")
         ax.set_xlabel("speed (km/h)")
         ax.set_ylabel(ylabel)
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
         figs.append((save_figure(fig, rep / fname), cap + "; bars: spread over seeds."))
     figs += _history_overlay(rows, keys, rep)
-    cols = keys + ["rr_effective_n", "crr_effective", "rr_signed_mean_n", "flat_length_m", "wall_s", "status"]
+    cols = keys + ["rr_effective_n", "crr_effective", "rr_signed_mean_n", "crr_signed", "flat_length_m", "wall_s", "status"]
     body = table(cols, [[r.get(c, "") if r.get(c) is not None else "" for c in cols] for r in rows])
+    # what the paper's |Fx| metric measures, point by point (postprocess: fluctuation of Fx)
+    fcols = keys + ["rr_effective_n", "fx_gaussian_abs_mean_n", "fx_std_n", "fx_peak_frequency_hz"]
+    frows = [[r.get(c) if r.get(c) is not None else "" for c in fcols] for r in rows
+             if r.get("status") == "ok" and r.get("fx_std_n") is not None]
+    if frows:
+        body += ("<h2>What the |Fx| metric measures</h2><p>RR_e (the paper's Σ|Fx||Δx|/L) next to the "
+                 "mean |Fx| of a Gaussian force with the spindle force's mean and standard deviation "
+                 "over the calculation revolutions, and the frequency of the largest peak of its "
+                 "spectrum. Where the two agree, RR_e measures the size of the force fluctuation, not "
+                 "the energy the tyre dissipates (that is the signed mean, see each run's energy "
+                 "audit).</p>")
+        body += table(fcols, frows)
     body += "<h2>Bosch handbook rolling-resistance coefficients (P Table 4), car tyres</h2>"
     body += table(["surface", "coefficient"], BOSCH_CAR)
     parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>tirerr sweep {html.escape(root.name)}</title><style>{CSS}</style></head><body>",
