@@ -12,18 +12,50 @@ from . import metrics
 from .stage import DISSIPATIONS, read_history
 
 
-def _fx_psd_figure(plt, save_figure, fl, fig_dir: Path):
+def _fx_psd_figure(plt, save_figure, res: dict, results_h5: Path, fig_dir: Path):
+    """The Fx spectrum that postprocess stored in results.h5, or None (older results)."""
+    import h5py
+
+    with h5py.File(results_h5, "r") as f:
+        if "fx_psd" not in f:
+            return None
+        fr, psd = f["fx_psd/f_hz"][()], f["fx_psd/psd_n2_per_hz"][()]
     fig, ax = plt.subplots(figsize=(8, 3.4))
-    ax.semilogy(fl["psd_f_hz"][1:], fl["psd"][1:], lw=1)
-    ax.axvline(fl["peak_frequency_hz"], color="r", ls="--", lw=0.8,
-               label=f"largest peak {fl['peak_frequency_hz']:.1f} Hz")
-    ax.set_xlim(0, min(200.0, fl["psd_f_hz"][-1]))
+    ax.semilogy(fr[1:], psd[1:], lw=1)
+    ax.axvline(res["fx_peak_frequency_hz"], color="r", ls="--", lw=0.8,
+               label=f"largest peak {res['fx_peak_frequency_hz']:.1f} Hz")
+    ax.set_xlim(0, min(200.0, fr[-1]))
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("PSD of Fx − mean (N²/Hz)")
     ax.legend(fontsize=8)
     return (save_figure(fig, fig_dir / "post_fx_psd.png"),
             "Spectrum of the longitudinal spindle force over the calculation revolutions (Welch, "
-            f"resolution {fl['psd_resolution_hz']:.1f} Hz).")
+            f"resolution {res['fx_psd_resolution_hz']:.1f} Hz).")
+
+
+def _fluctuation_text(res: dict) -> str:
+    """What the |Fx| metric measures, from postprocess's fluctuation keys ('' if absent)."""
+    keys = ("fx_mean_n", "fx_std_n", "fx_gaussian_abs_mean_n", "fx_peak_frequency_hz",
+            "fx_psd_resolution_hz", "rim_omega_std_rad_s", "rim_omega_peak_frequency_hz")
+    if not all(np.isfinite(res.get(k, np.nan)) for k in keys):
+        return ""
+    mu, sd = res["fx_mean_n"], res["fx_std_n"]
+    fpk, wpk = res["fx_peak_frequency_hz"], res["rim_omega_peak_frequency_hz"]
+    same = abs(wpk - fpk) <= res["fx_psd_resolution_hz"]
+    return (
+        f"<p>Over the calculation revolutions Fx has mean {mu:.1f} N and standard deviation "
+        f"{sd:.1f} N, with its largest spectral peak at {fpk:.1f} Hz. A Gaussian force of that "
+        f"mean and deviation has a mean |Fx| of {res['fx_gaussian_abs_mean_n']:.1f} N (folded "
+        f"normal), against the paper's metric {res['rr_effective_n']:.1f} N"
+        + (": the |Fx| metric measures how much the spindle force fluctuates, not how much "
+           "energy the tyre dissipates. " if sd > abs(mu) else
+           ": Fx fluctuates less than its mean, so the two metrics are close. ")
+        + (f"The rim's spin rate oscillates at the same frequency ({wpk:.1f} Hz, standard "
+           f"deviation {res['rim_omega_std_rad_s']:.3f} rad/s), so the peak is a rotational mode "
+           "of the wheel, excited by the road." if same else
+           f"The rim's spin rate peaks at {wpk:.1f} Hz.")
+        + "</p>"
+    )
 
 
 def section(cfg, run_dir: Path, fig_dir: Path):
@@ -78,15 +110,10 @@ def section(cfg, run_dir: Path, fig_dir: Path):
     figs.append((save_figure(fig, fig_dir / "post_rr.png"), "Spindle forces and rolling resistance along the road; shaded: the three calculation revolutions (P Figs 14-15)."))
 
     # beyond the paper: what the |Fx| metric measures (the spindle-force fluctuation)
-    lo, hi = res["revolution_bounds_m"][0][0], res["revolution_bounds_m"][-1][1]
-    try:
-        fl = metrics.fluctuation(h["time_s"], x, h["spindle_fx_n"], lo, hi)
-        # the rim's spin rate over the same window: a common peak names the wheel's rotational mode
-        flw = metrics.fluctuation(h["time_s"], x, h["rim_omega_rad_s"], lo, hi)
-    except ValueError:  # too few samples for a spectrum
-        fl = flw = None
-    if fl is not None:
-        figs.append(_fx_psd_figure(plt, save_figure, fl, fig_dir))
+    if "fx_std_n" in res:
+        psd_fig = _fx_psd_figure(plt, save_figure, res, Path(run_dir) / "results.h5", fig_dir)
+        if psd_fig is not None:
+            figs.append(psd_fig)
 
     # Fig. 16: rim rotation
     fig, ax = plt.subplots(figsize=(8, 3.4))
@@ -129,23 +156,5 @@ def section(cfg, run_dir: Path, fig_dir: Path):
         "The paper's Σ|Fx||Δx| also counts, as loss, work that the road gives back to the wheel "
         "when Fx changes sign, so on a rough road it exceeds the dissipated energy.</p>"
     )
-    if fl is None:
-        return Section("Rolling resistance", body, figs)
-    same = abs(flw["peak_frequency_hz"] - fl["peak_frequency_hz"]) <= fl["psd_resolution_hz"]
-    body += (
-        f"<p>Over the calculation revolutions Fx has mean {fl['mean']:.1f} N and standard "
-        f"deviation {fl['std']:.1f} N, with its largest spectral peak at "
-        f"{fl['peak_frequency_hz']:.1f} Hz. A Gaussian force of that mean and deviation has a mean "
-        f"|Fx| of {fl['gaussian_abs_mean']:.1f} N (folded normal), against the paper's metric "
-        f"{res['rr_effective_n']:.1f} N"
-        + (": the |Fx| metric measures how much the spindle force fluctuates, not how much "
-           "energy the tyre dissipates. " if fl["std"] > abs(fl["mean"]) else
-           ": Fx fluctuates less than its mean, so the two metrics are close. ")
-        + (f"The rim's spin rate oscillates at the same frequency ({flw['peak_frequency_hz']:.1f} Hz, "
-           f"standard deviation {flw['std']:.3f} rad/s), so the peak is a rotational mode of the "
-           "wheel, excited by the road."
-           if same else
-           f"The rim's spin rate peaks at {flw['peak_frequency_hz']:.1f} Hz.")
-        + "</p>"
-    )
+    body += _fluctuation_text(res)
     return Section("Rolling resistance", body, figs)

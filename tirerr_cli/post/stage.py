@@ -83,10 +83,16 @@ def compute(cfg, hist: dict, road: dict) -> dict:
     x_tr = float(road["flat_length_m"])
     xr, rr = metrics.rr_running(x, metrics.energy_abs_fx(x, fx), x_tr)
     trans_meas = metrics.steady_length(xr[xr <= hi], rr[xr <= hi], x_tr, 0.05)
-    try:
-        fl = metrics.fluctuation(hist["time_s"], x, fx, lo, hi)
-    except ValueError:  # too few history samples in the window for a spectrum
-        fl = dict.fromkeys(("std", "gaussian_abs_mean", "peak_frequency_hz", "psd_resolution_hz"), float("nan"))
+    # how much Fx and the rim's spin rate fluctuate over the calculation revolutions (a common
+    # spectral peak names the wheel's rotational mode); the Fx spectrum goes to results.h5
+    spectra = {}
+    for name, key in (("fx", "spindle_fx_n"), ("rim_omega", "rim_omega_rad_s")):
+        try:
+            spectra[name] = metrics.fluctuation(hist["time_s"], x, hist[key], lo, hi)
+        except ValueError:  # too few history samples in the window for a spectrum
+            spectra[name] = {}
+    fl, flw = spectra["fx"], spectra["rim_omega"]
+    nan = float("nan")
 
     res = {
         "rr_effective_n": eff["rr_effective_n"],
@@ -107,23 +113,26 @@ def compute(cfg, hist: dict, road: dict) -> dict:
         "energy_audit_relative_error": float(audit_err),
         # the spindle-force fluctuation over the calculation revolutions: the paper's |Fx|
         # metric is close to the mean |Fx| of a Gaussian force of this mean and deviation
-        "fx_std_n": fl["std"],
-        "fx_gaussian_abs_mean_n": fl["gaussian_abs_mean"],
-        "fx_peak_frequency_hz": fl["peak_frequency_hz"],
-        "fx_psd_resolution_hz": fl["psd_resolution_hz"],
+        "fx_mean_n": fl.get("mean", nan),
+        "fx_std_n": fl.get("std", nan),
+        "fx_gaussian_abs_mean_n": fl.get("gaussian_abs_mean", nan),
+        "fx_peak_frequency_hz": fl.get("peak_frequency_hz", nan),
+        "fx_psd_resolution_hz": fl.get("psd_resolution_hz", nan),
+        "rim_omega_std_rad_s": flw.get("std", nan),
+        "rim_omega_peak_frequency_hz": flw.get("peak_frequency_hz", nan),
         "fz_n": fz_n,
         "speed_kmh": v.speed_kmh,
         "wong_fr": metrics.wong_fr(v.speed_kmh),
         "surface": str(road.get("surface", cfg.road.surface)),
         "profile": cfg.road.profile,
     }
-    return res
+    return res, spectra["fx"]
 
 
 def run(ctx) -> None:
     hist = read_history(ctx.path("sim.h5"))
     road = read_road_attrs(ctx.path("road.h5"))
-    res = compute(ctx.cfg, hist, road)
+    res, fx_spec = compute(ctx.cfg, hist, road)
     with ctx.open_artefact() as f:
         for k, val in res.items():
             if isinstance(val, dict):
@@ -138,4 +147,7 @@ def run(ctx) -> None:
         f["rr/x_m"] = xr
         f["rr/energy_abs_fx_j"] = metrics.energy_abs_fx(xr, hist["spindle_fx_n"])
         f["rr/work_signed_fx_j"] = metrics.work_signed_fx(xr, hist["spindle_fx_n"])
+        if fx_spec:
+            f["fx_psd/f_hz"] = fx_spec["psd_f_hz"]
+            f["fx_psd/psd_n2_per_hz"] = fx_spec["psd"]
     write_json(ctx.path("results.json"), res)

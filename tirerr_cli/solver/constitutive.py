@@ -15,8 +15,8 @@ from numba import njit
 
 # LLVM's SLP (straight-line) vectoriser packs the kernels' independent 3-, 6- and 9-wide
 # tuple arithmetic into SIMD registers: the hex kernel runs 15-25 % faster (A/B on
-# 50 000 hexes, 1 thread, `tirerr bench` with NUMBA_SLP_VECTORIZE=0 / unset).  numba leaves it off by default (compile time).  It is
-# read at every compilation, so setting it here, where every solver module gets its JIT
+# 50 000 hexes, 1 thread, `tirerr bench` with NUMBA_SLP_VECTORIZE=0 / unset).  numba leaves
+# it off by default (compile time).  It is read at every compilation, so setting it here, where every solver module gets its JIT
 # options, covers all of them; an explicit NUMBA_SLP_VECTORIZE in the environment wins.
 if "NUMBA_SLP_VECTORIZE" not in os.environ:
     numba.config.SLP_VECTORIZE = 1
