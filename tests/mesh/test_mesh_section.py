@@ -53,8 +53,13 @@ def test_components_and_cords():
     assert (deg[deg > 0] <= 2).all() and (deg == 1).sum() == 2
     ends = np.flatnonzero(deg == 1)
     h = parse_size("235/60R18")
-    # the chain's two ends are the turn-up ends, at about turn_up_height above the seat
-    assert np.allclose(sec.nodes_mm[ends, 0] - h.rim_diameter_mm / 2, 45.0, atol=8.0)
+    # the chain's two ends are the turn-up ends, at about turn_up_height above the seat (by
+    # default half the section height, 70.5 mm here); an explicit key overrides it
+    assert np.allclose(sec.nodes_mm[ends, 0] - h.rim_diameter_mm / 2, 0.5 * h.section_height_mm, atol=8.0)
+    sec45 = build_section(h, MeshCfg(**PAPER, construction={"turn_up_height_mm": 45.0}))
+    e45 = sec45.cords["carcass"]
+    deg45 = np.bincount(e45.ravel(), minlength=len(sec45.nodes_mm))
+    assert np.allclose(sec45.nodes_mm[np.flatnonzero(deg45 == 1), 0] - h.rim_diameter_mm / 2, 45.0, atol=8.0)
     # the carcass passes below the bead bundle (it wraps it)
     bead = sec.component == sec.names.index("bead")
     r_bead_min = sec.nodes_mm[sec.quads[bead], 0].min()

@@ -25,18 +25,31 @@ from ..schema_base import Strict
 SIZE_PATTERN = re.compile(r"^\s*(\d{3})\s*/\s*(\d{2})\s*[ZR]?R\s*(\d{2})\s*$", re.IGNORECASE)
 
 
+# SUV-type lower sidewall (the calibration in ConstructionCfg's docstring)
+APEX_HEIGHT_RATIO = 0.35
+TURN_UP_HEIGHT_RATIO = 0.5
+
+
 class ConstructionCfg(Strict):
     """Component thicknesses (mm) and positions of a passenger radial (PHYSICS §2).
 
     Defaults are typical of a 205-265 mm passenger/SUV radial: ~10 mm of tread and undertread
     at the crown, two steel belts under a cap ply, ~3.5 mm of sidewall rubber outside the
     carcass, a 1.2 mm inner liner, an 8 x 6 mm bead bundle with an apex filler above it.
+
+    Calibrated (2026-12-16) so that the paper mesh of a 235/60 R18 at 200 kPa and 3 kN lands in
+    the PHYSICS §6 band: a flat crown (radius 8 x section width, 1.9 m: 2 mm of drop at the
+    tread edge) and an SUV-type lower sidewall (apex to 50 mm, carcass turn-up to 70 mm, half
+    the section height). With the earlier crown radius 3 x W and apex / turn-up 35 / 45 mm the
+    paper mesh gave 162 N/mm (18.8 mm); with these 188 N/mm (16.6 mm). Only the inflation
+    pressure moves it more (see the README's limits). A measured section (`section_file`)
+    replaces all of this.
     """
 
     # crown (outer surface to the innermost cord layer)
     tread_mm: float = Field(10.0, ge=3, le=40)  # tread + undertread above the cap ply, at the crown centre
     tread_width_ratio: float = Field(0.75, ge=0.5, le=0.95)  # tread (contact) width / section width
-    crown_radius_ratio: float = Field(3.0, ge=1.0, le=50)  # tread crown radius / section width
+    crown_radius_ratio: float = Field(8.0, ge=1.0, le=50)  # tread crown radius / section width
     tread_wing_mm: float = Field(30.0, ge=5, le=100)  # tread wing around the shoulder, along the carcass past the cap edge
     tread_edge_mm: float = Field(3.0, ge=1, le=10)  # tread thickness where the wing ends on the sidewall
     under_belt_mm: float = Field(1.2, ge=0.3, le=10)  # rubber from the carcass to belt_1
@@ -55,8 +68,10 @@ class ConstructionCfg(Strict):
     bead_base_mm: float = Field(3.0, ge=1, le=15)  # rubber between the bundle and the rim seat
     toe_mm: float = Field(3.0, ge=0.5, le=15)  # inner rubber at the bead (the liner thickens into the toe)
     rim_strip_mm: float = Field(5.0, ge=0.5, le=15)  # rubber outside the turn-up at the flange
-    apex_height_mm: float = Field(35.0, ge=5, le=120)  # apex tip above the bead seat
-    turn_up_height_mm: float = Field(45.0, ge=5, le=150)  # carcass turn-up end above the bead seat
+    # apex tip / carcass turn-up end above the bead seat; None: APEX_HEIGHT_RATIO / TURN_UP_HEIGHT_RATIO
+    # of the section height (50 / 70 mm on a 235/60 R18), so that other sizes keep their proportions
+    apex_height_mm: float | None = Field(None, ge=5, le=120)
+    turn_up_height_mm: float | None = Field(None, ge=5, le=150)
     flange_contact_mm: float = Field(12.0, ge=2, le=30)  # height of the heel's contact with the rim flange
 
     @model_validator(mode="after")
@@ -71,7 +86,7 @@ class ConstructionCfg(Strict):
                 f"cap_ply_width_ratio ({self.cap_ply_width_ratio}) must be at least belt_1_width_ratio "
                 f"({self.belt_1_width_ratio}): the cap ply covers the belt edges"
             )
-        if self.apex_height_mm <= self.bead_base_mm + self.bead_height_mm:
+        if self.apex_height_mm is not None and self.apex_height_mm <= self.bead_base_mm + self.bead_height_mm:
             raise ValueError(
                 f"apex_height_mm ({self.apex_height_mm}) must exceed bead_base_mm + bead_height_mm "
                 f"({self.bead_base_mm + self.bead_height_mm}): the apex sits on the bead bundle"
@@ -79,6 +94,18 @@ class ConstructionCfg(Strict):
         if self.tread_edge_mm >= self.tread_mm:
             raise ValueError(f"tread_edge_mm ({self.tread_edge_mm}) must be below tread_mm ({self.tread_mm})")
         return self
+
+    def apex_height_for(self, section_height_mm: float) -> float:
+        """Apex tip above the bead seat (mm): the key, or its share of the section height."""
+        if self.apex_height_mm is not None:
+            return self.apex_height_mm
+        return max(APEX_HEIGHT_RATIO * section_height_mm, self.bead_base_mm + self.bead_height_mm + 1.0)
+
+    def turn_up_height_for(self, section_height_mm: float) -> float:
+        """Carcass turn-up end above the bead seat (mm): the key, or its share of the section height."""
+        if self.turn_up_height_mm is not None:
+            return self.turn_up_height_mm
+        return TURN_UP_HEIGHT_RATIO * section_height_mm
 
 
 class MeshCfg(Strict):

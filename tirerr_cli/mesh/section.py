@@ -239,7 +239,7 @@ def build_section(size: TyreSize, mesh: MeshCfg) -> Section:
     r_v = r_seat + max(c.flange_contact_mm, c.bead_base_mm + c.bead_height_mm) + 4.0
     r_wrap = r_seat + c.bead_base_mm
     r_bt = r_wrap + c.bead_height_mm
-    r_tip = r_seat + c.apex_height_mm
+    r_tip = r_seat + c.apex_height_for(H)
     if r_tip <= r_v:
         r_tip = r_v + 2.0  # the wedge must taper above the straight bead part
     y_m = W / 2.0 - sw * n_p  # first guess; corrected below so the outer width is W
@@ -308,6 +308,15 @@ def build_section(size: TyreSize, mesh: MeshCfg) -> Section:
         _, off = thickness(cv, ss)
         top = off[-1] + np.where(ss <= s_te, tread_thickness(ss), 0.0)
         half_w = float(np.max(y + top * ny))
+        # The mesh's width is that of its nodes: on a coarse contour the tread wing ends at the
+        # node nearest s_te, which may lie past s_te and carry the wing's edge thickness further
+        # down the shoulder than the smooth contour does (2 % too wide on a coarse 205/55 R16).
+        sn = _nodes_along(cv.length, cv.length - c.bead_base_mm - c.bead_height_mm, cv.length - c.bead_base_mm, h)
+        i_te_n = int(np.argmin(np.abs(sn - s_te)))
+        yn, _, nyn, _ = cv.at(sn)
+        _, offn = thickness(cv, sn)
+        topn = offn[-1] + np.where(np.arange(len(sn)) <= i_te_n, tread_thickness(np.minimum(sn, s_te)), 0.0)
+        half_w = max(half_w, float(np.max(yn + topn * nyn)))
         if abs(half_w - W / 2) < 0.02:
             break
         y_m += W / 2 - half_w
@@ -329,7 +338,7 @@ def build_section(size: TyreSize, mesh: MeshCfg) -> Section:
     i_cap = max(i_b1, snap(cv.s_crown_edge))
     i_te = max(i_cap + 1, snap(s_te))
     i_tip = min(max(snap(cv.s_at_r(r_tip)), i_te + 1), i_bt - 1)
-    i_tu = min(max(snap(cv.s_at_r(r_seat + c.turn_up_height_mm)), i_te + 1), i_wrap - 1)
+    i_tu = min(max(snap(cv.s_at_r(r_seat + c.turn_up_height_for(H))), i_te + 1), i_wrap - 1)
     if not (i_te < i_tip < i_bt):
         raise SectionError(
             "tyre.mesh.target_size_mm: too coarse to separate the tread wing, apex and bead along the "
