@@ -39,8 +39,8 @@ class ConstructionCfg(Strict):
 
     Calibrated (2026-12-16) so that the paper mesh of a 235/60 R18 at 200 kPa and 3 kN lands in
     the PHYSICS §6 band: a flat crown (radius 8 x section width, 1.9 m: 2 mm of drop at the
-    tread edge) and an SUV-type lower sidewall (apex to 50 mm, carcass turn-up to 70 mm, half
-    the section height). With the earlier crown radius 3 x W and apex / turn-up 35 / 45 mm the
+    tread edge) and an SUV-type lower sidewall (apex to 0.35 and carcass turn-up to 0.5 of the
+    section height: 49 / 70.5 mm). With the earlier crown radius 3 x W and apex / turn-up 35 / 45 mm the
     paper mesh gave 162 N/mm (18.8 mm); with these 188 N/mm (16.6 mm). Only the inflation
     pressure moves it more (see the README's limits). A measured section (`section_file`)
     replaces all of this.
@@ -69,7 +69,7 @@ class ConstructionCfg(Strict):
     toe_mm: float = Field(3.0, ge=0.5, le=15)  # inner rubber at the bead (the liner thickens into the toe)
     rim_strip_mm: float = Field(5.0, ge=0.5, le=15)  # rubber outside the turn-up at the flange
     # apex tip / carcass turn-up end above the bead seat; None: APEX_HEIGHT_RATIO / TURN_UP_HEIGHT_RATIO
-    # of the section height (50 / 70 mm on a 235/60 R18), so that other sizes keep their proportions
+    # of the section height (49 / 70.5 mm on a 235/60 R18), so that other sizes keep their proportions
     apex_height_mm: float | None = Field(None, ge=5, le=120)
     turn_up_height_mm: float | None = Field(None, ge=5, le=150)
     flange_contact_mm: float = Field(12.0, ge=2, le=30)  # height of the heel's contact with the rim flange
