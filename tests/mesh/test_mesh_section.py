@@ -39,6 +39,12 @@ def test_quads_valid_and_symmetric(size):
     assert {tuple(p) for p in a} == {tuple(p) for p in b}
 
 
+def _turn_up_end_heights(sec, size):
+    """Heights above the seat of the carcass chain's free ends (its turn-up ends)."""
+    deg = np.bincount(sec.cords["carcass"].ravel(), minlength=len(sec.nodes_mm))
+    return sec.nodes_mm[np.flatnonzero(deg == 1), 0] - size.rim_diameter_mm / 2
+
+
 def test_components_and_cords():
     sec = _build("235/60R18", **PAPER)
     present = {sec.names[k] for k in np.unique(sec.component)}
@@ -51,15 +57,12 @@ def test_components_and_cords():
     e = sec.cords["carcass"]
     deg = np.bincount(e.ravel(), minlength=len(sec.nodes_mm))
     assert (deg[deg > 0] <= 2).all() and (deg == 1).sum() == 2
-    ends = np.flatnonzero(deg == 1)
     h = parse_size("235/60R18")
     # the chain's two ends are the turn-up ends, at about turn_up_height above the seat (by
     # default half the section height, 70.5 mm here); an explicit key overrides it
-    assert np.allclose(sec.nodes_mm[ends, 0] - h.rim_diameter_mm / 2, 0.5 * h.section_height_mm, atol=8.0)
+    assert np.allclose(_turn_up_end_heights(sec, h), 0.5 * h.section_height_mm, atol=8.0)
     sec45 = build_section(h, MeshCfg(**PAPER, construction={"turn_up_height_mm": 45.0}))
-    e45 = sec45.cords["carcass"]
-    deg45 = np.bincount(e45.ravel(), minlength=len(sec45.nodes_mm))
-    assert np.allclose(sec45.nodes_mm[np.flatnonzero(deg45 == 1), 0] - h.rim_diameter_mm / 2, 45.0, atol=8.0)
+    assert np.allclose(_turn_up_end_heights(sec45, h), 45.0, atol=8.0)
     # the carcass passes below the bead bundle (it wraps it)
     bead = sec.component == sec.names.index("bead")
     r_bead_min = sec.nodes_mm[sec.quads[bead], 0].min()

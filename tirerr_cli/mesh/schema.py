@@ -99,7 +99,7 @@ class ConstructionCfg(Strict):
         """Apex tip above the bead seat (mm): the key, or its share of the section height."""
         if self.apex_height_mm is not None:
             return self.apex_height_mm
-        return max(APEX_HEIGHT_RATIO * section_height_mm, self.bead_base_mm + self.bead_height_mm + 1.0)
+        return APEX_HEIGHT_RATIO * section_height_mm  # build_section keeps the tip above the bundle
 
     def turn_up_height_for(self, section_height_mm: float) -> float:
         """Carcass turn-up end above the bead seat (mm): the key, or its share of the section height."""

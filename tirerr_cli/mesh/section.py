@@ -300,6 +300,12 @@ def build_section(size: TyreSize, mesh: MeshCfg) -> Section:
 
         return s_te, T
 
+    def stations(cv: _Curve):
+        """Node arc lengths along the carcass line, and the bead bundle's top and wrap."""
+        s_wrap = cv.length - c.bead_base_mm
+        s_bt = s_wrap - c.bead_height_mm
+        return _nodes_along(cv.length, s_bt, s_wrap, h), s_bt, s_wrap
+
     for _ in range(8):  # fix the carcass max width so the outer section width is W
         cv = _carcass_curve(r0, rcc, y_ce, y_m, r_m, y_cb, r_v, r_seat)
         s_te, tread_thickness = tread_profile(cv)
@@ -311,7 +317,7 @@ def build_section(size: TyreSize, mesh: MeshCfg) -> Section:
         # The mesh's width is that of its nodes: on a coarse contour the tread wing ends at the
         # node nearest s_te, which may lie past s_te and carry the wing's edge thickness further
         # down the shoulder than the smooth contour does (2 % too wide on a coarse 205/55 R16).
-        sn = _nodes_along(cv.length, cv.length - c.bead_base_mm - c.bead_height_mm, cv.length - c.bead_base_mm, h)
+        sn, _, _ = stations(cv)
         i_te_n = int(np.argmin(np.abs(sn - s_te)))
         yn, _, nyn, _ = cv.at(sn)
         _, offn = thickness(cv, sn)
@@ -322,10 +328,7 @@ def build_section(size: TyreSize, mesh: MeshCfg) -> Section:
         y_m += W / 2 - half_w
 
     # --- nodes along s --------------------------------------------------------------------
-    s_end = cv.length
-    s_wrap = s_end - c.bead_base_mm
-    s_bt = s_wrap - c.bead_height_mm
-    s_nodes = _nodes_along(s_end, s_bt, s_wrap, h)
+    s_nodes, s_bt, s_wrap = stations(cv)
     I = len(s_nodes) - 1
     i_bt = int(np.argmin(np.abs(s_nodes - s_bt)))
     i_wrap = int(np.argmin(np.abs(s_nodes - s_wrap)))
