@@ -33,4 +33,6 @@ road:
 contact: {friction: 1.0}
 
 simulation:
-  target_dt_s: 4.0e-6                # mass scaling of the stiff belt-edge nodes (added mass is reported)
+  # a floor on the step: mass scaling only if the estimate falls under it (the added mass is
+  # reported); the calibrated quick-start mesh estimates 7.3 us, so none is added
+  target_dt_s: 4.0e-6
