@@ -69,6 +69,51 @@ def test_hourglass_and_stress_vanish_for_rigid_motion_and_hourglass_orthogonalit
             assert abs(h["internal_j"][0]) < 1e-12
 
 
+def test_hex_nodal_forces_are_the_gradient_of_the_energy():
+    """The kernel's nodal forces (its butterfly gather and scatter through J0^-1) equal minus
+    the gradient of V0 U(F) + 1/2 k sum_alpha |q_alpha|^2 by central differences, where F and
+    q_alpha are formed here from the per-node gradients dN_a and the hourglass vectors
+    gamma_alpha,a (the textbook form), on a distorted element in a non-homogeneous state;
+    the kernel's own energy partials equal that energy.  No rates, no Prony terms."""
+    from tirerr_cli.solver.hex8 import HG, HP_AE, HP_EL, N_HP, hex_forces
+    m, X = _one_hex_model()
+    m.set_dt(1e-9)
+    MA = m._arrays_for_estimate()
+    ref, k = m._href, float(m._khg[0])
+    dN, hX, V0 = ref["dN"][0], ref["hX"][0], ref["V0"][0]
+    gamma = (HG - hX @ dN.T) / 8.0                                   # (4, 8)
+    p = {"C10": MAT["C10"], "C20": MAT["C20"], "C30": MAT["C30"], "K0": 2 * MAT["C10"] * MAT["bulk_to_shear"]}
+
+    def energy(x):
+        xe = x[MA.conn[0]]                                            # element node order
+        F = xe.T @ dN                                                 # sum_a x_a (x) dN_a
+        q = gamma @ xe
+        return V0 * _energy(F.T @ F, p) + 0.5 * k * np.sum(q * q)
+
+    def kernel(x):
+        slots, hp = np.zeros((8, 3)), np.zeros((len(MA.h_lo), N_HP))
+        H, S0 = np.zeros((1, max(MA.prony_g.shape[1], 1), 6)), np.zeros((1, 6))
+        mj, mje = np.zeros(len(MA.h_lo)), np.zeros(len(MA.h_lo), np.int64)
+        hex_forces(x, np.zeros_like(x), MA.conn, MA.Bj, MA.V0, MA.L0, MA.hB, MA.khg, H, S0,
+                   MA.h_lo, MA.h_hi, MA.h_mat, MA.matp, MA.prony_g, MA.prony_tau, 0.0, slots,
+                   hp, mj, mje, False)
+        return slots, hp[0, HP_EL] + hp[0, HP_AE]
+
+    x = X + 0.0006 * np.random.default_rng(7).standard_normal(X.shape)  # strains ~ 5 %
+    slots, e_kernel = kernel(x)
+    h = 1e-8
+    grad = np.zeros_like(x)
+    for a in range(8):
+        for i in range(3):
+            d = np.zeros_like(x)
+            d[a, i] = h
+            grad[a, i] = (energy(x + d) - energy(x - d)) / (2 * h)
+    assert np.abs(gamma @ x[MA.conn[0]]).max() > 1e-4               # hourglass modes excited
+    slots = slots[np.argsort(MA.conn[0])]                             # slot a is local node a
+    assert np.allclose(slots, -grad, rtol=0, atol=1e-6 * np.abs(grad).max())
+    assert e_kernel == pytest.approx(energy(x), rel=1e-12)
+
+
 def test_pressure_closed_form_matches_gauss():
     X = np.array([[0, 0, 0], [1.0, 0.1, 0.05], [1.2, 1.1, 0.3], [-0.1, 0.9, -0.1]])
     f = np.array(_face_force(X, 0, np.array([[0, 1, 2, 3]]), 2.5, X, X, X, 0.0)).reshape(4, 3)

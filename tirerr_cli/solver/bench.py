@@ -87,7 +87,7 @@ def run_bench(n_elements=50000, threads=2, n_kernel=20, n_steps=20, measure_comp
     MA, ST = m._MA, m._ST
 
     def kernel():
-        hex_forces(ST.x, ST.v, MA.conn, MA.dN, MA.V0, MA.L0, MA.hX, MA.khg, ST.H, ST.S0old, MA.h_lo,
+        hex_forces(ST.x, ST.v, MA.conn, MA.Bj, MA.V0, MA.L0, MA.hB, MA.khg, ST.H, ST.S0old, MA.h_lo,
                    MA.h_hi, MA.h_mat, MA.matp, MA.prony_g, MA.prony_tau, m.dt, ST.slots, ST.hp,
                    ST.minJ, ST.minJ_e, True)
 
@@ -119,7 +119,7 @@ def run_bench(n_elements=50000, threads=2, n_kernel=20, n_steps=20, measure_comp
                 f"speedup_{nt}_threads": t_step1 / t_stepn,
                 "speedup_2_threads": t_step1 / t_stepn if nt == 2 else float("nan"),
                 "kernel_speedup_threads": t_kernel / t_kernel_n})
-    per_elem = sum(getattr(MA, k).nbytes for k in ("conn", "dN", "V0", "L0", "hX", "khg"))
+    per_elem = sum(getattr(MA, k).nbytes for k in ("conn", "Bj", "V0", "L0", "hB", "khg"))
     per_elem += ST.H.nbytes + ST.S0old.nbytes + 8 * E * 3 * 8      # + the force slots
     node_bytes = sum(a.nbytes for a in (ST.x, ST.v, ST.fn, MA.m, MA.mphys, MA.am, MA.bc_code,
                                         MA.bc_val, MA.bc_amp, MA.bc_group, MA.node_rb,

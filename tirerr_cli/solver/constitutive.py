@@ -110,7 +110,10 @@ def inv_cbrt(J):
     return 1.0 / np.cbrt(J)
 
 
-@njit(**JIT_FAST)
+# inline="always": numba inlines it into the element kernel at the IR level.  Left to LLVM it stays
+# a call in the element loop (too big for its inliner), which returns the 6-tuples through memory
+# and spills every live register around it: the hex kernel ran ~8 % slower.
+@njit(inline="always", **JIT_FAST)
 def yeoh_pk2_full(C, J, C10, C20, C30, K0):
     """Compressible Yeoh (P 1): 2nd Piola-Kirchhoff split S0 = S_vol + S_dev.
 
@@ -169,10 +172,12 @@ def beta_damping_stress(Ed, beta, lam0, mu0):
 
 @njit(**JIT_FAST)
 def bulk_viscosity_pressure(rate_v, rho, L, c, q1, q2):
-    """LS-DYNA bulk viscosity q = rho L (q2 L evol_dot^2 - q1 c evol_dot) in compression only."""
-    if rate_v >= 0.0:
-        return 0.0
-    return rho * L * (q2 * L * rate_v * rate_v - q1 * c * rate_v)
+    """LS-DYNA bulk viscosity q = rho L (q2 L evol_dot^2 - q1 c evol_dot) in compression only.
+    Without a branch (evol_dot clipped at 0): the sign of the volume rate changes from element
+    to element, and a mispredicted branch costs more than the few multiplications.  With the
+    reference density rho0 it returns J q, the factor of C^-1 in the PK2 stress."""
+    r = min(rate_v, 0.0)
+    return rho * L * (q2 * L * r * r - q1 * c * r)
 
 
 # ----------------------------------------------------------------------------- numpy wrappers

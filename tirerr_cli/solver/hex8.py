@@ -3,11 +3,20 @@
 Reference quantities (computed once, numpy): centroid shape-function gradients
 ``dN`` (E,8,3) = dN_a/dX at the centroid, one-point volume ``V0`` = 8 det J0, the
 hourglass base vectors ``hX`` (E,4,3) = sum_a h_alpha,a X_a, exact volumes and the
-row-sum lumped mass (2x2x2 Gauss), characteristic length V / largest face area.
+row-sum lumped mass (2x2x2 Gauss), characteristic length V / largest face area.  The
+kernel reads only ``Bj`` = J0^-1 / 8 (E,3,3) and ``hB`` = Bj hX_alpha (E,4,3): 168 bytes per
+element against 288 for dN and hX.
 
 Element kernel (``hex_forces``): F = sum_a x_a (x) dN_a at the centroid, S from
 constitutive.py (Yeoh + Prony + beta damping + bulk viscosity), nodal force
 f_a = V0 (F S) dN_a (PHYSICS §3, TL form, objective because S is a function of C only).
+At the centroid dN_a = Bj^T xi_a with xi_a = (+-1, +-1, +-1), so F = G Bj with
+G = sum_a x_a (x) xi_a: sums and differences of the nodal coordinates.  One butterfly of
+the 8 nodes (an 8-point Walsh-Hadamard transform, 23 additions per coordinate) gives the
+three columns of G and the four hourglass sums h_alpha.x together; the nodal forces come
+back through the same butterfly, f_a = U xi_a + sum_alpha h_alpha,a Q_alpha / 8 with
+U = V0 P Bj^T - sum_alpha Q_alpha (x) hB_alpha / 8.  Against the per-node products with dN this
+halves the arithmetic of the gather and the scatter and never loads dN.
 
 Hourglass (Flanagan-Belytschko stiffness form, cf. LS-DYNA type 4, C3D8R "stiffness"):
 gamma_alpha,a = (h_alpha,a - (hX_alpha . dN_a)) / 8 is orthogonal to every linear field,
@@ -41,7 +50,6 @@ from .constitutive import (
     ftf,
     prony_coeffs,
     sym_atb,
-    yeoh_pk2,
     yeoh_pk2_full,
 )
 
@@ -78,7 +86,8 @@ def reference_data(X, conn):
 
     Returns dict: dN (E,8,3) centroid gradients, V0 (E,) one-point volume, hX (E,4,3),
     vol (E,) exact volume, mass_w (E,8) = int N_a dV (row-sum lumping weights),
-    lchar (E,) = vol / largest face area, gradsq (E,) = sum_a |dN_a|^2.
+    lchar (E,) = vol / largest face area, gradsq (E,) = sum_a |dN_a|^2, and for the
+    kernel Bj (E,3,3) = J0^-1 / 8 (dN_a = Bj^T xi_a) and hB (E,4,3) = Bj hX_alpha.
     """
     Xe = X[conn]                                  # (E,8,3)
     _, dN0 = _shape(0.0, 0.0, 0.0)
@@ -107,8 +116,11 @@ def reference_data(X, conn):
         fa[:, k] = 0.5 * np.linalg.norm(np.cross(d1, d2), axis=1)
     lchar = vol / fa.max(axis=1)
     gradsq = np.einsum("eai,eai->e", dN, dN)
+    Bj = Jinv / 8.0
+    hB = np.einsum("ekj,eaj->eak", Bj, hX)
     return {"dN": np.ascontiguousarray(dN), "V0": V0, "hX": np.ascontiguousarray(hX), "vol": vol,
-                "mass_w": mass_w, "lchar": lchar, "gradsq": gradsq}
+            "mass_w": mass_w, "lchar": lchar, "gradsq": gradsq,
+            "Bj": np.ascontiguousarray(Bj), "hB": np.ascontiguousarray(hB)}
 
 
 @njit(**JIT)
@@ -166,13 +178,73 @@ def char_lengths_current(x, conn, out):
         out[e] = char_length_current(x, conn, e)
 
 
+@njit(**JIT_FAST)
+def _walsh7(a0, a1, a2, a3, a4, a5, a6, a7):
+    """Sums of the VTK nodal values weighted by xi, eta, zeta, xi eta, eta zeta, xi zeta, xi eta zeta."""
+    s00 = a1 + a0
+    d00 = a1 - a0
+    s10 = a2 + a3
+    d10 = a2 - a3
+    s01 = a5 + a4
+    d01 = a5 - a4
+    s11 = a6 + a7
+    d11 = a6 - a7
+    ss0 = s10 + s00
+    ss1 = s11 + s01
+    sd0 = s10 - s00
+    sd1 = s11 - s01
+    ds0 = d10 + d00
+    ds1 = d11 + d01
+    dd0 = d10 - d00
+    dd1 = d11 - d01
+    return (ds1 + ds0, sd1 + sd0, ss1 - ss0, dd1 + dd0, sd1 - sd0, ds1 - ds0, dd1 - dd0)
+
+
+@njit(**JIT_FAST)
+def _walsh3(a0, a1, a2, a3, a4, a5, a6, a7):
+    """Sums weighted by xi, eta, zeta."""
+    s00 = a1 + a0
+    d00 = a1 - a0
+    s10 = a2 + a3
+    d10 = a2 - a3
+    s01 = a5 + a4
+    d01 = a5 - a4
+    s11 = a6 + a7
+    d11 = a6 - a7
+    return (d11 + d01 + (d10 + d00), (s11 - s01) + (s10 - s00), (s11 + s01) - (s10 + s00))
+
+
+@njit(**JIT_FAST)
+def _unwalsh(cx, cy, cz, cxy, cyz, cxz, cxyz):
+    """Nodal values sum_m c_m m(node) for the 7 non-constant modes (inverse of _walsh7)."""
+    em = cy - cyz
+    ep = cy + cyz
+    pm = cx - cxz
+    pp = cx + cxz
+    rm = cxy - cxyz
+    rp = cxy + cxyz
+    # A(eta, zeta) = eta e_zeta + zeta cz ; Bq = p_zeta + eta r_zeta ; f = A + xi Bq
+    Amm = -em - cz
+    Apm = em - cz
+    Amp = -ep + cz
+    App = ep + cz
+    Bmm = pm - rm
+    Bpm = pm + rm
+    Bmp = pp - rp
+    Bpp = pp + rp
+    return (Amm - Bmm, Amm + Bmm, Apm + Bpm, Apm - Bpm, Amp - Bmp, Amp + Bmp, App + Bpp, App - Bpp)
+
+
 @njit(parallel=True, **JIT_FAST)
-def hex_forces(x, v, conn, dN, V0, L0, hX, khg, H, S0old, chunk_lo, chunk_hi, chunk_mat,
+def hex_forces(x, v, conn, Bj, V0, L0, hB, khg, H, S0old, chunk_lo, chunk_hi, chunk_mat,
                matp, prony_g, prony_tau, dt_prev, slots, partial, minJ, minJ_e, update_history):
     """Internal forces of all hexes at x^n (rates from v^{n-1/2}) into ``slots``.
 
-    ``L0`` = V0^(1/3), precomputed: the bulk-viscosity length would otherwise cost a cube
-    root per compressing element and step.
+    ``Bj`` = J0^-1 / 8 and ``hB`` = Bj hX_alpha (reference_data): F = G Bj, where G holds the
+    nodal coordinates summed with the signs of xi, eta, zeta (_walsh7), so no per-node
+    gradient is loaded or multiplied; the nodal forces come back through the same signs
+    (_unwalsh).  ``L0`` = V0^(1/3), precomputed: the bulk-viscosity length would otherwise
+    cost a cube root per compressing element and step.
 
     slots[8e+a] = -f_int_a (force on the node).  Per chunk (fixed element ranges, so the
     result is independent of the thread count) ``partial[c]`` receives: elastic stored
@@ -208,7 +280,8 @@ def hex_forces(x, v, conn, dN, V0, L0, hX, khg, H, S0old, chunk_lo, chunk_hi, ch
                 a_, b_ = prony_coeffs(dt_prev, g, prony_tau[m, i])
                 pa[i] = a_
                 pb[i] = b_
-                pdis[i] = 1.0 / (2.0 * g * mu0 * prony_tau[m, i])
+                # 1/4: the loop squares H^n + H^{n+1}, twice the mid-step branch stress
+                pdis[i] = 0.25 / (2.0 * g * mu0 * prony_tau[m, i])
             else:
                 pa[i] = 0.0
                 pb[i] = 0.0
@@ -221,84 +294,101 @@ def hex_forces(x, v, conn, dN, V0, L0, hX, khg, H, S0old, chunk_lo, chunk_hi, ch
         w_bv = 0.0
         jmin = 1e300
         jmin_e = -1
+        hd = 0.5 * dt_prev
         for e in range(chunk_lo[c], chunk_hi[c]):
-            F0 = 0.0
-            F1 = 0.0
-            F2 = 0.0
-            F3 = 0.0
-            F4 = 0.0
-            F5 = 0.0
-            F6 = 0.0
-            F7 = 0.0
-            F8 = 0.0
-            D0 = 0.0
-            D1 = 0.0
-            D2 = 0.0
-            D3 = 0.0
-            D4 = 0.0
-            D5 = 0.0
-            D6 = 0.0
-            D7 = 0.0
-            D8 = 0.0
-            h00 = 0.0
-            h01 = 0.0
-            h02 = 0.0
-            h10 = 0.0
-            h11 = 0.0
-            h12 = 0.0
-            h20 = 0.0
-            h21 = 0.0
-            h22 = 0.0
-            h30 = 0.0
-            h31 = 0.0
-            h32 = 0.0
-            for a in range(8):
-                n = conn[e, a]
-                gx = dN[e, a, 0]
-                gy = dN[e, a, 1]
-                gz = dN[e, a, 2]
-                x0 = x[n, 0]
-                x1 = x[n, 1]
-                x2 = x[n, 2]
-                v0 = v[n, 0]
-                v1 = v[n, 1]
-                v2 = v[n, 2]
-                F0 += x0 * gx
-                F1 += x0 * gy
-                F2 += x0 * gz
-                F3 += x1 * gx
-                F4 += x1 * gy
-                F5 += x1 * gz
-                F6 += x2 * gx
-                F7 += x2 * gy
-                F8 += x2 * gz
-                D0 += v0 * gx
-                D1 += v0 * gy
-                D2 += v0 * gz
-                D3 += v1 * gx
-                D4 += v1 * gy
-                D5 += v1 * gz
-                D6 += v2 * gx
-                D7 += v2 * gy
-                D8 += v2 * gz
-                s = HG[0, a]
-                h00 += s * x0
-                h01 += s * x1
-                h02 += s * x2
-                s = HG[1, a]
-                h10 += s * x0
-                h11 += s * x1
-                h12 += s * x2
-                s = HG[2, a]
-                h20 += s * x0
-                h21 += s * x1
-                h22 += s * x2
-                s = HG[3, a]
-                h30 += s * x0
-                h31 += s * x1
-                h32 += s * x2
-            F = (F0, F1, F2, F3, F4, F5, F6, F7, F8)
-            Fd = (D0, D1, D2, D3, D4, D5, D6, D7, D8)
+            n0 = conn[e, 0]
+            n1 = conn[e, 1]
+            n2 = conn[e, 2]
+            n3 = conn[e, 3]
+            n4 = conn[e, 4]
+            n5 = conn[e, 5]
+            n6 = conn[e, 6]
+            n7 = conn[e, 7]
+            # G (columns xi, eta, zeta) and the hourglass sums h_alpha.x of each coordinate, and
+            # the xi, eta, zeta sums of the velocities: F = G Bj, Fdot = Gv Bj
+            gx = _walsh7(x[n0, 0], x[n1, 0], x[n2, 0], x[n3, 0], x[n4, 0], x[n5, 0], x[n6, 0], x[n7, 0])
+            gy = _walsh7(x[n0, 1], x[n1, 1], x[n2, 1], x[n3, 1], x[n4, 1], x[n5, 1], x[n6, 1], x[n7, 1])
+            gz = _walsh7(x[n0, 2], x[n1, 2], x[n2, 2], x[n3, 2], x[n4, 2], x[n5, 2], x[n6, 2], x[n7, 2])
+            ux = _walsh3(v[n0, 0], v[n1, 0], v[n2, 0], v[n3, 0], v[n4, 0], v[n5, 0], v[n6, 0], v[n7, 0])
+            uy = _walsh3(v[n0, 1], v[n1, 1], v[n2, 1], v[n3, 1], v[n4, 1], v[n5, 1], v[n6, 1], v[n7, 1])
+            uz = _walsh3(v[n0, 2], v[n1, 2], v[n2, 2], v[n3, 2], v[n4, 2], v[n5, 2], v[n6, 2], v[n7, 2])
+            b00 = Bj[e, 0, 0]
+            b01 = Bj[e, 0, 1]
+            b02 = Bj[e, 0, 2]
+            b10 = Bj[e, 1, 0]
+            b11 = Bj[e, 1, 1]
+            b12 = Bj[e, 1, 2]
+            b20 = Bj[e, 2, 0]
+            b21 = Bj[e, 2, 1]
+            b22 = Bj[e, 2, 2]
+            F = (gx[0] * b00 + gx[1] * b10 + gx[2] * b20, gx[0] * b01 + gx[1] * b11 + gx[2] * b21,
+                 gx[0] * b02 + gx[1] * b12 + gx[2] * b22,
+                 gy[0] * b00 + gy[1] * b10 + gy[2] * b20, gy[0] * b01 + gy[1] * b11 + gy[2] * b21,
+                 gy[0] * b02 + gy[1] * b12 + gy[2] * b22,
+                 gz[0] * b00 + gz[1] * b10 + gz[2] * b20, gz[0] * b01 + gz[1] * b11 + gz[2] * b21,
+                 gz[0] * b02 + gz[1] * b12 + gz[2] * b22)
+            Fd = (ux[0] * b00 + ux[1] * b10 + ux[2] * b20, ux[0] * b01 + ux[1] * b11 + ux[2] * b21,
+                  ux[0] * b02 + ux[1] * b12 + ux[2] * b22,
+                  uy[0] * b00 + uy[1] * b10 + uy[2] * b20, uy[0] * b01 + uy[1] * b11 + uy[2] * b21,
+                  uy[0] * b02 + uy[1] * b12 + uy[2] * b22,
+                  uz[0] * b00 + uz[1] * b10 + uz[2] * b20, uz[0] * b01 + uz[1] * b11 + uz[2] * b21,
+                  uz[0] * b02 + uz[1] * b12 + uz[2] * b22)
+            # hourglass q_alpha = (h_alpha.x - F hX_alpha)/8 = (h_alpha.x - G hB_alpha)/8, Q = k q,
+            # first, so that the butterfly sums are dead before the stress update
+            k = khg[e]
+            q00 = 0.0
+            q01 = 0.0
+            q02 = 0.0
+            q10 = 0.0
+            q11 = 0.0
+            q12 = 0.0
+            q20 = 0.0
+            q21 = 0.0
+            q22 = 0.0
+            q30 = 0.0
+            q31 = 0.0
+            q32 = 0.0
+            if k > 0.0:
+                X0 = hB[e, 0, 0]
+                X1 = hB[e, 0, 1]
+                X2 = hB[e, 0, 2]
+                q00 = 0.125 * (gx[3] - (gx[0] * X0 + gx[1] * X1 + gx[2] * X2))
+                q01 = 0.125 * (gy[3] - (gy[0] * X0 + gy[1] * X1 + gy[2] * X2))
+                q02 = 0.125 * (gz[3] - (gz[0] * X0 + gz[1] * X1 + gz[2] * X2))
+                Y0 = hB[e, 1, 0]
+                Y1 = hB[e, 1, 1]
+                Y2 = hB[e, 1, 2]
+                q10 = 0.125 * (gx[4] - (gx[0] * Y0 + gx[1] * Y1 + gx[2] * Y2))
+                q11 = 0.125 * (gy[4] - (gy[0] * Y0 + gy[1] * Y1 + gy[2] * Y2))
+                q12 = 0.125 * (gz[4] - (gz[0] * Y0 + gz[1] * Y1 + gz[2] * Y2))
+                Z0 = hB[e, 2, 0]
+                Z1 = hB[e, 2, 1]
+                Z2 = hB[e, 2, 2]
+                q20 = 0.125 * (gx[5] - (gx[0] * Z0 + gx[1] * Z1 + gx[2] * Z2))
+                q21 = 0.125 * (gy[5] - (gy[0] * Z0 + gy[1] * Z1 + gy[2] * Z2))
+                q22 = 0.125 * (gz[5] - (gz[0] * Z0 + gz[1] * Z1 + gz[2] * Z2))
+                W0 = hB[e, 3, 0]
+                W1 = hB[e, 3, 1]
+                W2 = hB[e, 3, 2]
+                q30 = 0.125 * (gx[6] - (gx[0] * W0 + gx[1] * W1 + gx[2] * W2))
+                q31 = 0.125 * (gy[6] - (gy[0] * W0 + gy[1] * W1 + gy[2] * W2))
+                q32 = 0.125 * (gz[6] - (gz[0] * W0 + gz[1] * W1 + gz[2] * W2))
+                ae += 0.5 * k * (q00 * q00 + q01 * q01 + q02 * q02 + q10 * q10 + q11 * q11
+                                 + q12 * q12 + q20 * q20 + q21 * q21 + q22 * q22 + q30 * q30
+                                 + q31 * q31 + q32 * q32)
+                k8 = 0.125 * k
+                q00 *= k8
+                q01 *= k8
+                q02 *= k8
+                q10 *= k8
+                q11 *= k8
+                q12 *= k8
+                q20 *= k8
+                q21 *= k8
+                q22 *= k8
+                q30 *= k8
+                q31 *= k8
+                q32 *= k8
             vol0 = V0[e]
             J = det9(F)
             if J < jmin:
@@ -314,12 +404,12 @@ def hex_forces(x, v, conn, dN, V0, L0, hX, khg, H, S0old, chunk_lo, chunk_hi, ch
             dS3 = Sdev[3] - S0old[e, 3]
             dS4 = Sdev[4] - S0old[e, 4]
             dS5 = Sdev[5] - S0old[e, 5]
-            ho0 = 0.0
-            ho1 = 0.0
-            ho2 = 0.0
-            ho3 = 0.0
-            ho4 = 0.0
-            ho5 = 0.0
+            sm0 = 0.0
+            sm1 = 0.0
+            sm2 = 0.0
+            sm3 = 0.0
+            sm4 = 0.0
+            sm5 = 0.0
             hn0 = 0.0
             hn1 = 0.0
             hn2 = 0.0
@@ -336,39 +426,39 @@ def hex_forces(x, v, conn, dN, V0, L0, hX, khg, H, S0old, chunk_lo, chunk_hi, ch
                 o3 = H[e, i, 3]
                 o4 = H[e, i, 4]
                 o5 = H[e, i, 5]
-                n0 = ai * o0 + bi * dS0
-                n1 = ai * o1 + bi * dS1
-                n2 = ai * o2 + bi * dS2
-                n3 = ai * o3 + bi * dS3
-                n4 = ai * o4 + bi * dS4
-                n5 = ai * o5 + bi * dS5
-                ho0 += o0
-                ho1 += o1
-                ho2 += o2
-                ho3 += o3
-                ho4 += o4
-                ho5 += o5
-                hn0 += n0
-                hn1 += n1
-                hn2 += n2
-                hn3 += n3
-                hn4 += n4
-                hn5 += n5
-                m0 = 0.5 * (o0 + n0)
-                m1 = 0.5 * (o1 + n1)
-                m2 = 0.5 * (o2 + n2)
-                m3 = 0.5 * (o3 + n3)
-                m4 = 0.5 * (o4 + n4)
-                m5 = 0.5 * (o5 + n5)
+                n0_ = ai * o0 + bi * dS0
+                n1_ = ai * o1 + bi * dS1
+                n2_ = ai * o2 + bi * dS2
+                n3_ = ai * o3 + bi * dS3
+                n4_ = ai * o4 + bi * dS4
+                n5_ = ai * o5 + bi * dS5
+                hn0 += n0_
+                hn1 += n1_
+                hn2 += n2_
+                hn3 += n3_
+                hn4 += n4_
+                hn5 += n5_
+                m0 = o0 + n0_                  # 2 x the mid-step branch stress
+                m1 = o1 + n1_
+                m2 = o2 + n2_
+                m3 = o3 + n3_
+                m4 = o4 + n4_
+                m5 = o5 + n5_
+                sm0 += m0
+                sm1 += m1
+                sm2 += m2
+                sm3 += m3
+                sm4 += m4
+                sm5 += m5
                 dis += pdis[i] * (m0 * m0 + m1 * m1 + m2 * m2
                                   + 2.0 * (m3 * m3 + m4 * m4 + m5 * m5))
                 if update_history:
-                    H[e, i, 0] = n0
-                    H[e, i, 1] = n1
-                    H[e, i, 2] = n2
-                    H[e, i, 3] = n3
-                    H[e, i, 4] = n4
-                    H[e, i, 5] = n5
+                    H[e, i, 0] = n0_
+                    H[e, i, 1] = n1_
+                    H[e, i, 2] = n2_
+                    H[e, i, 3] = n3_
+                    H[e, i, 4] = n4_
+                    H[e, i, 5] = n5_
             if update_history:
                 S0old[e, 0] = Sdev[0]
                 S0old[e, 1] = Sdev[1]
@@ -376,117 +466,93 @@ def hex_forces(x, v, conn, dN, V0, L0, hX, khg, H, S0old, chunk_lo, chunk_hi, ch
                 S0old[e, 3] = Sdev[3]
                 S0old[e, 4] = Sdev[4]
                 S0old[e, 5] = Sdev[5]
-            # objective Green-strain rate over the last step: (C^n - C^{n-1}) / (2 dt), with
-            # F^{n-1} = F - dt Fd; sym(F^T Fd) alone would see O(w^2 dt) strain in a rigid spin
-            G1 = sym_atb(F, Fd)
-            G2 = sym_atb(Fd, Fd)
-            hd = 0.5 * dt_prev
-            Ed = (G1[0] - hd * G2[0], G1[1] - hd * G2[1], G1[2] - hd * G2[2],
-                  G1[3] - hd * G2[3], G1[4] - hd * G2[4], G1[5] - hd * G2[5])
+            # objective Green-strain rate over the last step: (C^n - C^{n-1}) / (2 dt) with
+            # F^{n-1} = F - dt Fd, which is sym(F_mid^T Fd), F_mid = F - dt/2 Fd; sym(F^T Fd) alone
+            # would see O(w^2 dt) strain in a rigid spin
+            Fm = (F[0] - hd * Fd[0], F[1] - hd * Fd[1], F[2] - hd * Fd[2], F[3] - hd * Fd[3],
+                  F[4] - hd * Fd[4], F[5] - hd * Fd[5], F[6] - hd * Fd[6], F[7] - hd * Fd[7],
+                  F[8] - hd * Fd[8])
+            Ed = sym_atb(Fm, Fd)
             if nact > 0:
                 vd += vol0 * dt_prev * dis
                 # branch stress power, trapezoid on the exact (objective) strain increment
-                w_pr += 0.5 * vol0 * dt_prev * ddot6((ho0 + hn0, ho1 + hn1, ho2 + hn2,
-                                                      ho3 + hn3, ho4 + hn4, ho5 + hn5), Ed)
+                w_pr += 0.5 * vol0 * dt_prev * ddot6((sm0, sm1, sm2, sm3, sm4, sm5), Ed)
             # damping stress: Rayleigh beta (P 5-6) + bulk viscosity (compression only)
             Sd = beta_damping_stress(Ed, beta, lam0, mu0)
-            rate_v = 0.0
-            qJ = 0.0
             if q1 > 0.0 or q2 > 0.0:
                 rate_v = ddot6(Ci, Ed)          # tr(D) = C^-1 : Edot = Jdot / J
-                if rate_v < 0.0:
-                    L = L0[e] * cj              # current (V0 J)^(1/3); L0 = V0^(1/3)
-                    q = bulk_viscosity_pressure(rate_v, rho / J, L, cd, q1, q2)
-                    qJ = q * J
-                    Sd = (Sd[0] - qJ * Ci[0], Sd[1] - qJ * Ci[1], Sd[2] - qJ * Ci[2],
-                          Sd[3] - qJ * Ci[3], Sd[4] - qJ * Ci[4], Sd[5] - qJ * Ci[5])
-                    w_bv += -vol0 * qJ * rate_v * dt_prev
+                L = L0[e] * cj                  # current (V0 J)^(1/3); L0 = V0^(1/3)
+                qJ = bulk_viscosity_pressure(rate_v, rho, L, cd, q1, q2)   # J q, 0 if expanding
+                Sd = (Sd[0] - qJ * Ci[0], Sd[1] - qJ * Ci[1], Sd[2] - qJ * Ci[2],
+                      Sd[3] - qJ * Ci[3], Sd[4] - qJ * Ci[4], Sd[5] - qJ * Ci[5])
+                w_bv += -vol0 * qJ * rate_v * dt_prev
             w_d += vol0 * ddot6(Sd, Ed) * dt_prev
-            S = (Svol[0] + fel * Sdev[0] + hn0 + Sd[0], Svol[1] + fel * Sdev[1] + hn1 + Sd[1],
-                 Svol[2] + fel * Sdev[2] + hn2 + Sd[2], Svol[3] + fel * Sdev[3] + hn3 + Sd[3],
-                 Svol[4] + fel * Sdev[4] + hn4 + Sd[4], Svol[5] + fel * Sdev[5] + hn5 + Sd[5])
-            P = f_times_sym(F, S)
-            # hourglass q_alpha = (h_alpha.x - F hX_alpha)/8, Q = k q
-            k = khg[e]
-            q00 = 0.0
-            q01 = 0.0
-            q02 = 0.0
-            q10 = 0.0
-            q11 = 0.0
-            q12 = 0.0
-            q20 = 0.0
-            q21 = 0.0
-            q22 = 0.0
-            q30 = 0.0
-            q31 = 0.0
-            q32 = 0.0
-            T = (vol0 * P[0], vol0 * P[1], vol0 * P[2], vol0 * P[3], vol0 * P[4], vol0 * P[5],
-                 vol0 * P[6], vol0 * P[7], vol0 * P[8])
+            S = (vol0 * (Svol[0] + fel * Sdev[0] + hn0 + Sd[0]), vol0 * (Svol[1] + fel * Sdev[1] + hn1 + Sd[1]),
+                 vol0 * (Svol[2] + fel * Sdev[2] + hn2 + Sd[2]), vol0 * (Svol[3] + fel * Sdev[3] + hn3 + Sd[3]),
+                 vol0 * (Svol[4] + fel * Sdev[4] + hn4 + Sd[4]), vol0 * (Svol[5] + fel * Sdev[5] + hn5 + Sd[5]))
+            T = f_times_sym(F, S)        # V0 P
+            # U = V0 P Bj^T: the scatter through the butterfly then needs only U xi_a
+            U0 = T[0] * b00 + T[1] * b01 + T[2] * b02
+            U1 = T[0] * b10 + T[1] * b11 + T[2] * b12
+            U2 = T[0] * b20 + T[1] * b21 + T[2] * b22
+            U3 = T[3] * b00 + T[4] * b01 + T[5] * b02
+            U4 = T[3] * b10 + T[4] * b11 + T[5] * b12
+            U5 = T[3] * b20 + T[4] * b21 + T[5] * b22
+            U6 = T[6] * b00 + T[7] * b01 + T[8] * b02
+            U7 = T[6] * b10 + T[7] * b11 + T[8] * b12
+            U8 = T[6] * b20 + T[7] * b21 + T[8] * b22
             if k > 0.0:
-                X0 = hX[e, 0, 0]
-                X1 = hX[e, 0, 1]
-                X2 = hX[e, 0, 2]
-                q00 = 0.125 * (h00 - (F0 * X0 + F1 * X1 + F2 * X2))
-                q01 = 0.125 * (h01 - (F3 * X0 + F4 * X1 + F5 * X2))
-                q02 = 0.125 * (h02 - (F6 * X0 + F7 * X1 + F8 * X2))
-                Y0 = hX[e, 1, 0]
-                Y1 = hX[e, 1, 1]
-                Y2 = hX[e, 1, 2]
-                q10 = 0.125 * (h10 - (F0 * Y0 + F1 * Y1 + F2 * Y2))
-                q11 = 0.125 * (h11 - (F3 * Y0 + F4 * Y1 + F5 * Y2))
-                q12 = 0.125 * (h12 - (F6 * Y0 + F7 * Y1 + F8 * Y2))
-                Z0 = hX[e, 2, 0]
-                Z1 = hX[e, 2, 1]
-                Z2 = hX[e, 2, 2]
-                q20 = 0.125 * (h20 - (F0 * Z0 + F1 * Z1 + F2 * Z2))
-                q21 = 0.125 * (h21 - (F3 * Z0 + F4 * Z1 + F5 * Z2))
-                q22 = 0.125 * (h22 - (F6 * Z0 + F7 * Z1 + F8 * Z2))
-                W0 = hX[e, 3, 0]
-                W1 = hX[e, 3, 1]
-                W2 = hX[e, 3, 2]
-                q30 = 0.125 * (h30 - (F0 * W0 + F1 * W1 + F2 * W2))
-                q31 = 0.125 * (h31 - (F3 * W0 + F4 * W1 + F5 * W2))
-                q32 = 0.125 * (h32 - (F6 * W0 + F7 * W1 + F8 * W2))
-                ae += 0.5 * k * (q00 * q00 + q01 * q01 + q02 * q02 + q10 * q10 + q11 * q11
-                                 + q12 * q12 + q20 * q20 + q21 * q21 + q22 * q22 + q30 * q30
-                                 + q31 * q31 + q32 * q32)
-                q00 *= k
-                q01 *= k
-                q02 *= k
-                q10 *= k
-                q11 *= k
-                q12 *= k
-                q20 *= k
-                q21 *= k
-                q22 *= k
-                q30 *= k
-                q31 *= k
-                q32 *= k
-                # T -= (1/8) sum_alpha Q_alpha (x) hX_alpha
-                T = (T[0] - 0.125 * (q00 * X0 + q10 * Y0 + q20 * Z0 + q30 * W0),
-                     T[1] - 0.125 * (q00 * X1 + q10 * Y1 + q20 * Z1 + q30 * W1),
-                     T[2] - 0.125 * (q00 * X2 + q10 * Y2 + q20 * Z2 + q30 * W2),
-                     T[3] - 0.125 * (q01 * X0 + q11 * Y0 + q21 * Z0 + q31 * W0),
-                     T[4] - 0.125 * (q01 * X1 + q11 * Y1 + q21 * Z1 + q31 * W1),
-                     T[5] - 0.125 * (q01 * X2 + q11 * Y2 + q21 * Z2 + q31 * W2),
-                     T[6] - 0.125 * (q02 * X0 + q12 * Y0 + q22 * Z0 + q32 * W0),
-                     T[7] - 0.125 * (q02 * X1 + q12 * Y1 + q22 * Z1 + q32 * W1),
-                     T[8] - 0.125 * (q02 * X2 + q12 * Y2 + q22 * Z2 + q32 * W2))
+                # U -= (1/8) sum_alpha Q_alpha (x) hB_alpha  (q holds Q/8); hB is read again
+                # rather than kept in registers through the stress update
+                X0 = hB[e, 0, 0]
+                X1 = hB[e, 0, 1]
+                X2 = hB[e, 0, 2]
+                Y0 = hB[e, 1, 0]
+                Y1 = hB[e, 1, 1]
+                Y2 = hB[e, 1, 2]
+                Z0 = hB[e, 2, 0]
+                Z1 = hB[e, 2, 1]
+                Z2 = hB[e, 2, 2]
+                W0 = hB[e, 3, 0]
+                W1 = hB[e, 3, 1]
+                W2 = hB[e, 3, 2]
+                U0 -= q00 * X0 + q10 * Y0 + q20 * Z0 + q30 * W0
+                U1 -= q00 * X1 + q10 * Y1 + q20 * Z1 + q30 * W1
+                U2 -= q00 * X2 + q10 * Y2 + q20 * Z2 + q30 * W2
+                U3 -= q01 * X0 + q11 * Y0 + q21 * Z0 + q31 * W0
+                U4 -= q01 * X1 + q11 * Y1 + q21 * Z1 + q31 * W1
+                U5 -= q01 * X2 + q11 * Y2 + q21 * Z2 + q31 * W2
+                U6 -= q02 * X0 + q12 * Y0 + q22 * Z0 + q32 * W0
+                U7 -= q02 * X1 + q12 * Y1 + q22 * Z1 + q32 * W1
+                U8 -= q02 * X2 + q12 * Y2 + q22 * Z2 + q32 * W2
+            fx = _unwalsh(U0, U1, U2, q00, q10, q20, q30)
+            fy = _unwalsh(U3, U4, U5, q01, q11, q21, q31)
+            fz = _unwalsh(U6, U7, U8, q02, q12, q22, q32)
             base = 8 * e
-            for a in range(8):
-                gx = dN[e, a, 0]
-                gy = dN[e, a, 1]
-                gz = dN[e, a, 2]
-                s0 = 0.125 * HG[0, a]
-                s1 = 0.125 * HG[1, a]
-                s2 = 0.125 * HG[2, a]
-                s3 = 0.125 * HG[3, a]
-                slots[base + a, 0] = -(T[0] * gx + T[1] * gy + T[2] * gz
-                                       + s0 * q00 + s1 * q10 + s2 * q20 + s3 * q30)
-                slots[base + a, 1] = -(T[3] * gx + T[4] * gy + T[5] * gz
-                                       + s0 * q01 + s1 * q11 + s2 * q21 + s3 * q31)
-                slots[base + a, 2] = -(T[6] * gx + T[7] * gy + T[8] * gz
-                                       + s0 * q02 + s1 * q12 + s2 * q22 + s3 * q32)
+            slots[base + 0, 0] = -fx[0]
+            slots[base + 0, 1] = -fy[0]
+            slots[base + 0, 2] = -fz[0]
+            slots[base + 1, 0] = -fx[1]
+            slots[base + 1, 1] = -fy[1]
+            slots[base + 1, 2] = -fz[1]
+            slots[base + 2, 0] = -fx[2]
+            slots[base + 2, 1] = -fy[2]
+            slots[base + 2, 2] = -fz[2]
+            slots[base + 3, 0] = -fx[3]
+            slots[base + 3, 1] = -fy[3]
+            slots[base + 3, 2] = -fz[3]
+            slots[base + 4, 0] = -fx[4]
+            slots[base + 4, 1] = -fy[4]
+            slots[base + 4, 2] = -fz[4]
+            slots[base + 5, 0] = -fx[5]
+            slots[base + 5, 1] = -fy[5]
+            slots[base + 5, 2] = -fz[5]
+            slots[base + 6, 0] = -fx[6]
+            slots[base + 6, 1] = -fy[6]
+            slots[base + 6, 2] = -fz[6]
+            slots[base + 7, 0] = -fx[7]
+            slots[base + 7, 1] = -fy[7]
+            slots[base + 7, 2] = -fz[7]
         partial[c, HP_EL] = e_el
         partial[c, HP_WPRONY] = w_pr
         partial[c, HP_VD] = vd
@@ -495,37 +561,3 @@ def hex_forces(x, v, conn, dN, V0, L0, hX, khg, H, S0old, chunk_lo, chunk_hi, ch
         partial[c, HP_BULK] = w_bv
         minJ[c] = jmin
         minJ_e[c] = jmin_e
-
-
-@njit(**JIT)
-def element_pk2(x, conn, dN, H, e, C10, C20, C30, K0, sumg, nt):
-    """Elastic + Prony PK2 stress (6-tuple) and F (9-tuple) of element e (post-processing)."""
-    F0 = 0.0
-    F1 = 0.0
-    F2 = 0.0
-    F3 = 0.0
-    F4 = 0.0
-    F5 = 0.0
-    F6 = 0.0
-    F7 = 0.0
-    F8 = 0.0
-    for a in range(8):
-        n = conn[e, a]
-        F0 += x[n, 0] * dN[e, a, 0]
-        F1 += x[n, 0] * dN[e, a, 1]
-        F2 += x[n, 0] * dN[e, a, 2]
-        F3 += x[n, 1] * dN[e, a, 0]
-        F4 += x[n, 1] * dN[e, a, 1]
-        F5 += x[n, 1] * dN[e, a, 2]
-        F6 += x[n, 2] * dN[e, a, 0]
-        F7 += x[n, 2] * dN[e, a, 1]
-        F8 += x[n, 2] * dN[e, a, 2]
-    F = (F0, F1, F2, F3, F4, F5, F6, F7, F8)
-    J = det9(F)
-    Svol, Sdev, _, _ = yeoh_pk2(ftf(F), J, C10, C20, C30, K0)
-    fel = 1.0 - sumg
-    S = [Svol[k] + fel * Sdev[k] for k in range(6)]
-    for i in range(nt):
-        for k in range(6):
-            S[k] += H[e, i, k]
-    return (S[0], S[1], S[2], S[3], S[4], S[5]), F

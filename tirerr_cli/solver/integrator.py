@@ -48,7 +48,7 @@ from .rigid import (
     rigid_update,
 )
 
-MODEL_FIELDS = ["conn", "dN", "V0", "L0", "hX", "khg", "h_lo", "h_hi", "h_mat", "matp", "prony_g", "prony_tau", "mconn", "md", "mw", "mlayer", "lay_k", "lay_cf", "m_lo", "m_hi", "faces", "fp", "famp", "p_lo", "p_hi", "node_ptr", "node_slot", "n_lo", "n_hi", "m", "mphys", "am", "grav", "node_rb", "bc_code", "bc_val", "bc_amp", "bc_group", "load_node", "load_f", "load_amp", "akind", "apar", "aoff", "atab_t", "atab_a", "cnodes", "ckn", "ccn", "ckt", "c_lo", "c_hi", "road_z", "rb_ptr", "rb_nodes", "rb_d", "rb_mass", "rb_mown", "rb_I0", "rb_Iown", "rb_dref", "rb_code", "rb_val", "rb_amp", "qc_body", "qc_mass", "qc_k", "qc_c", "qc_L0", "qc_fixed", "fpar", "ipar", "probe", "probe_X"]
+MODEL_FIELDS = ["conn", "Bj", "V0", "L0", "hB", "khg", "h_lo", "h_hi", "h_mat", "matp", "prony_g", "prony_tau", "mconn", "md", "mw", "mlayer", "lay_k", "lay_cf", "m_lo", "m_hi", "faces", "fp", "famp", "p_lo", "p_hi", "node_ptr", "node_slot", "n_lo", "n_hi", "m", "mphys", "am", "grav", "node_rb", "bc_code", "bc_val", "bc_amp", "bc_group", "load_node", "load_f", "load_amp", "akind", "apar", "aoff", "atab_t", "atab_a", "cnodes", "ckn", "ccn", "ckt", "c_lo", "c_hi", "road_z", "rb_ptr", "rb_nodes", "rb_d", "rb_mass", "rb_mown", "rb_I0", "rb_Iown", "rb_dref", "rb_code", "rb_val", "rb_amp", "qc_body", "qc_mass", "qc_k", "qc_c", "qc_L0", "qc_fixed", "fpar", "ipar", "probe", "probe_X"]
 STATE_FIELDS = ["x", "v", "H", "S0old", "ut", "fold", "gap", "rb_xc", "rb_vc", "rb_R", "rb_w", "rb_ang", "rb_vref", "rb_out", "qc_z", "qc_v", "qc_out", "scal", "acc", "en", "slots", "fn", "hp", "mp", "pp", "cp", "rp", "npart", "react", "minJ", "minJ_e", "bad_node", "ctot", "creact"]
 # the part of the state that is serialised (the rest is scratch recomputed every step)
 PERSISTENT = ["x", "v", "H", "S0old", "ut", "fold", "gap", "rb_xc", "rb_vc", "rb_R", "rb_w", "rb_ang", "rb_vref", "rb_out", "qc_z", "qc_v", "qc_out", "scal", "acc", "en", "ctot", "creact"]
@@ -90,7 +90,7 @@ def step(M, S):
     t = S.scal[SC_T]
     dt = S.scal[SC_DT]
     dtp = S.scal[SC_DTPREV]
-    hex_forces(S.x, S.v, M.conn, M.dN, M.V0, M.L0, M.hX, M.khg, S.H, S.S0old, M.h_lo, M.h_hi,
+    hex_forces(S.x, S.v, M.conn, M.Bj, M.V0, M.L0, M.hB, M.khg, S.H, S.S0old, M.h_lo, M.h_hi,
                M.h_mat, M.matp, M.prony_g, M.prony_tau, dtp, S.slots, S.hp, S.minJ,
                S.minJ_e, True)
     if M.mconn.shape[0] > 0:

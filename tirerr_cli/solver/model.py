@@ -393,7 +393,8 @@ class Model:
             raise ValueError("hex connectivity refers to a missing node")
         ref = hex8.reference_data(X, conn) if len(conn) else {
             "dN": np.zeros((0, 8, 3)), "V0": np.zeros(0), "hX": np.zeros((0, 4, 3)), "vol": np.zeros(0),
-            "mass_w": np.zeros((0, 8)), "lchar": np.zeros(0), "gradsq": np.zeros(0)}
+            "mass_w": np.zeros((0, 8)), "lchar": np.zeros(0), "gradsq": np.zeros(0),
+            "Bj": np.zeros((0, 3, 3)), "hB": np.zeros((0, 4, 3))}
         self._href = ref
         self._hconn = conn
         self._hmat = mat
@@ -658,9 +659,9 @@ class Model:
         qf = _i64([int(q["fixed"]) for q in self._qcars])
         d = {
             "conn": np.ascontiguousarray(self._hconn, dtype=np.int32),
-            "dN": _f64(self._href["dN"], (8, 3)), "V0": _f64(self._href["V0"]),
+            "Bj": _f64(self._href["Bj"], (3, 3)), "V0": _f64(self._href["V0"]),
             "L0": _f64(np.cbrt(self._href["V0"])),
-            "hX": _f64(self._href["hX"], (4, 3)), "khg": _f64(self._khg),
+            "hB": _f64(self._href["hB"], (4, 3)), "khg": _f64(self._khg),
             "h_lo": self._h_lo, "h_hi": self._h_hi, "h_mat": self._h_mat, "matp": _f64(self._matp),
             "prony_g": _f64(self._pg), "prony_tau": _f64(self._ptau),
             "mconn": np.ascontiguousarray(self._mconn, dtype=np.int32), "md": _f64(self._md, (4, 4)),

@@ -235,7 +235,7 @@ def _global_omega(model, x, n_iter, seed):
         Lmin = min(Lmin, float(np.min(_membrane_geom(model, model.X)[0])))
 
     def force(xx):
-        hex_forces(xx, zv, MA.conn, MA.dN, MA.V0, MA.L0, MA.hX, MA.khg, H, S0, MA.h_lo, MA.h_hi,
+        hex_forces(xx, zv, MA.conn, MA.Bj, MA.V0, MA.L0, MA.hB, MA.khg, H, S0, MA.h_lo, MA.h_hi,
                    MA.h_mat, MA.matp, MA.prony_g, MA.prony_tau, 0.0, slots, hp, mj, mje, False)
         if MA.mconn.shape[0]:
             membrane_forces(xx, MA.mconn, MA.md, MA.mw, MA.mlayer, MA.lay_k, MA.lay_cf,
