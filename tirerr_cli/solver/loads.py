@@ -13,7 +13,7 @@ force f_a = -p int N_a (x_xi x x_eta) dxi deta has the closed form
 import numpy as np
 from numba import njit, prange
 
-from .constitutive import JIT
+from .constitutive import JIT, JIT_FAST
 
 
 @njit(**JIT)
@@ -47,7 +47,7 @@ def amp_eval(kinds, par, off, tab_t, tab_a, k, t):
     return tab_a[hi - 1]
 
 
-@njit(**JIT)
+@njit(**JIT_FAST)
 def _face_force(x, f, faces, p, ox, oy, oz, use_off):
     """Nodal forces of one face (12-tuple).  (ox,oy,oz) per node offsets are applied when
     use_off (positions at the previous step: x - dt v), passed via the v array."""
@@ -88,17 +88,25 @@ def _face_force(x, f, faces, p, ox, oy, oz, use_off):
             r * (c0[2] - t * cx[2] + t * ce[2]))
 
 
-@njit(parallel=True, **JIT)
+@njit(parallel=True, **JIT_FAST)
 def pressure_forces(x, v, faces, fp, famp, akind, apar, aoff, atab_t, atab_a, t, dt_prev,
                     chunk_lo, chunk_hi, slot0, slots, partial):
     """Follower-pressure nodal forces at x^n, t^n into slots[slot0+4f+a]; partial[c,0]
     = trapezoid work increment 1/2 (f^{n-1} + f^n) . (x^n - x^{n-1}), f^{n-1} recomputed
     from x^{n-1} = x^n - dt_prev v^{n-1/2} (no stored forces)."""
+    # the amplitudes at t^n and t^{n-1} once per step, not twice per face (the last entry
+    # stands for 'no amplitude', k = -1)
+    na = akind.shape[0]
+    a_now = np.ones(na + 1)
+    a_old = np.ones(na + 1)
+    for k in range(na):
+        a_now[k] = amp_eval(akind, apar, aoff, atab_t, atab_a, k, t)
+        a_old[k] = amp_eval(akind, apar, aoff, atab_t, atab_a, k, t - dt_prev)
     for c in prange(chunk_lo.shape[0]):
         w = 0.0
         for f in range(chunk_lo[c], chunk_hi[c]):
-            k = famp[f]
-            p = fp[f] * amp_eval(akind, apar, aoff, atab_t, atab_a, k, t)
+            k = famp[f] if famp[f] >= 0 else na
+            p = fp[f] * a_now[k]
             fn = _face_force(x, f, faces, p, v, v, v, 0.0)
             b = slot0 + 4 * f
             for a in range(4):
@@ -106,7 +114,7 @@ def pressure_forces(x, v, faces, fp, famp, akind, apar, aoff, atab_t, atab_a, t,
                 slots[b + a, 1] = fn[3 * a + 1]
                 slots[b + a, 2] = fn[3 * a + 2]
             if dt_prev > 0.0:
-                po = fp[f] * amp_eval(akind, apar, aoff, atab_t, atab_a, k, t - dt_prev)
+                po = fp[f] * a_old[k]
                 fo = _face_force(x, f, faces, po, v, v, v, dt_prev)
                 for a in range(4):
                     nd = faces[f, a]
