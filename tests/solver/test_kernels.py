@@ -114,6 +114,94 @@ def test_hex_nodal_forces_are_the_gradient_of_the_energy():
     assert e_kernel == pytest.approx(energy(x), rel=1e-12)
 
 
+def _v6(A):
+    return np.array([A[0, 0], A[1, 1], A[2, 2], A[0, 1], A[1, 2], A[0, 2]])
+
+
+def _m3(a):
+    return np.array([[a[0], a[3], a[5]], [a[3], a[1], a[4]], [a[5], a[4], a[2]]])
+
+
+def test_hex_kernel_with_rates_matches_a_numpy_reference():
+    """One distorted, moving element with Prony history, beta damping and bulk viscosity: slots,
+    the advanced history and every energy partial equal a plain numpy evaluation of the same
+    formulas (PHYSICS §1.2-1.3: exact Prony recursion, Edot = (C^n - C^{n-1}) / (2 dt) with
+    F^{n-1} = F - dt Fdot, LS-DYNA bulk viscosity in compression), written from dN and the
+    hourglass vectors gamma, not from the kernel's butterfly and tuple algebra."""
+    from tirerr_cli.solver.hex8 import (HG, HP_AE, HP_BULK, HP_DAMP, HP_EL, HP_VD, HP_WPRONY, M_CD,
+                                        M_K0, M_LAM0, M_MU0, M_Q1, M_Q2, M_RHO, N_HP, hex_forces)
+    g, tau = (0.3, 0.15), (2e-5, 3e-4)
+    m, X = _one_hex_model(prony_g=g, prony_tau=tau, beta=2e-4)
+    m.set_dt(1e-9)
+    MA = m._arrays_for_estimate()
+    ref, k = m._href, float(m._khg[0])
+    dN, hX, V0 = ref["dN"][0], ref["hX"][0], ref["V0"][0]
+    mp = MA.matp[0]
+    rng = np.random.default_rng(11)
+    x = X + 0.0004 * rng.standard_normal(X.shape)
+    dt = 2e-6
+    H0 = 3e4 * rng.standard_normal((1, 2, 6))
+    S0 = 5e4 * rng.standard_normal((1, 6))
+    out = {}
+    for name, v in (("compressing", -40.0 * (X - X.mean(0))), ("expanding", 40.0 * (X - X.mean(0)))):
+        v = v + 0.5 * rng.standard_normal(X.shape)
+        slots, hp = np.zeros((8, 3)), np.zeros((len(MA.h_lo), N_HP))
+        H, S0k = H0.copy(), S0.copy()
+        mj, mje = np.zeros(len(MA.h_lo)), np.zeros(len(MA.h_lo), np.int64)
+        hex_forces(x, v, MA.conn, MA.Bj, MA.V0, MA.L0, MA.hB, MA.khg, H, S0k, MA.h_lo, MA.h_hi,
+                   MA.h_mat, MA.matp, MA.prony_g, MA.prony_tau, dt, slots, hp, mj, mje, True)
+        # ---- numpy reference
+        xe, ve = x[MA.conn[0]], v[MA.conn[0]]
+        F, Fd = xe.T @ dN, ve.T @ dN
+        J = np.linalg.det(F)
+        C = F.T @ F
+        Ci = np.linalg.inv(C)
+        I1 = np.trace(C)
+        d = J ** (-2 / 3) * I1 - 3
+        Up = MAT["C10"] + 2 * MAT["C20"] * d + 3 * MAT["C30"] * d * d
+        Sdev = 2 * Up * J ** (-2 / 3) * (np.eye(3) - I1 / 3 * Ci)
+        K0 = mp[M_K0]
+        Svol = J * K0 * (J - 1) * Ci
+        Fo = F - dt * Fd
+        Ed = (C - Fo.T @ Fo) / (2 * dt)
+        mu0 = mp[M_MU0]
+        Hn, w_pr, vd = [], 0.0, 0.0
+        for i in range(2):
+            a = math.exp(-dt / tau[i])
+            b = g[i] * (1 - a) * tau[i] / dt
+            Ho = _m3(H0[0, i])
+            Hi = a * Ho + b * (Sdev - _m3(S0[0]))
+            Hn.append(Hi)
+            w_pr += 0.5 * V0 * dt * np.sum((Ho + Hi) * Ed)
+            Hm = 0.5 * (Ho + Hi)
+            vd += V0 * dt * np.sum(Hm * Hm) / (2 * g[i] * mu0 * tau[i])
+        Sd = 2e-4 * (mp[M_LAM0] * np.trace(Ed) * np.eye(3) + 2 * mu0 * Ed)
+        rate = np.sum(Ci * Ed)
+        w_bv = 0.0
+        if rate < 0:
+            L = (V0 * J) ** (1 / 3)
+            q = mp[M_RHO] / J * L * (mp[M_Q2] * L * rate ** 2 - mp[M_Q1] * mp[M_CD] * rate)
+            Sd = Sd - q * J * Ci
+            w_bv = -V0 * q * J * rate * dt
+        S = Svol + (1 - sum(g)) * Sdev + sum(Hn) + Sd
+        gamma = (HG - hX @ dN.T) / 8.0
+        qh = gamma @ xe
+        f = V0 * dN @ (F @ S).T + k * gamma.T @ qh          # f_a = V0 P dN_a + sum gamma Q
+        assert np.allclose(slots, -f, rtol=0, atol=1e-9 * np.abs(f).max())
+        for i in range(2):
+            assert np.allclose(H[0, i], _v6(Hn[i]), rtol=1e-11, atol=1e-9 * np.abs(Hn[i]).max())
+        assert np.allclose(S0k[0], _v6(Sdev), rtol=1e-11, atol=1e-6)
+        U = MAT["C10"] * d + MAT["C20"] * d ** 2 + MAT["C30"] * d ** 3
+        expect = {HP_EL: V0 * (0.5 * K0 * (J - 1) ** 2 + (1 - sum(g)) * U), HP_WPRONY: w_pr,
+                  HP_VD: vd, HP_DAMP: V0 * np.sum(Sd * Ed) * dt, HP_AE: 0.5 * k * np.sum(qh * qh),
+                  HP_BULK: w_bv}
+        for col, val in expect.items():
+            assert hp[0, col] == pytest.approx(val, rel=1e-9, abs=1e-12 * abs(expect[HP_EL])), (name, col)
+        out[name] = (rate, hp[0, HP_BULK])
+    assert out["compressing"][0] < 0 < out["expanding"][0]   # both branches of the viscosity
+    assert out["compressing"][1] > 0 and out["expanding"][1] == 0.0
+
+
 def test_pressure_closed_form_matches_gauss():
     X = np.array([[0, 0, 0], [1.0, 0.1, 0.05], [1.2, 1.1, 0.3], [-0.1, 0.9, -0.1]])
     f = np.array(_face_force(X, 0, np.array([[0, 1, 2, 3]]), 2.5, X, X, X, 0.0)).reshape(4, 3)

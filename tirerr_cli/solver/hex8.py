@@ -30,8 +30,9 @@ viscous form because rubber in a rolling tyre is loaded for many periods: a visc
 would add numerical rolling resistance.
 k_hg = kappa * (8/3) * mu0 * V0 * sum_a |dN_a|^2, so kappa = 1 reproduces the exact
 pure-bending stiffness of a cube of incompressible material (E = 3 mu0).
-The elegant part for speed: q_alpha = (h_alpha.x - F hX_alpha)/8 reuses F, and the
-back-projection folds into one 3x3 matrix added to V0 P.
+The elegant part for speed: q_alpha = (h_alpha.x - F hX_alpha)/8 = (h_alpha.x - G hB_alpha)/8
+reuses the butterfly sums, and the back-projection folds into the one 3x3 matrix
+U = V0 P Bj^T - sum_alpha Q_alpha (x) hB_alpha / 8 that the inverse butterfly scatters.
 """
 
 import math
@@ -216,7 +217,8 @@ def _walsh3(a0, a1, a2, a3, a4, a5, a6, a7):
 
 @njit(**JIT_FAST)
 def _unwalsh(cx, cy, cz, cxy, cyz, cxz, cxyz):
-    """Nodal values sum_m c_m m(node) for the 7 non-constant modes (inverse of _walsh7)."""
+    """Nodal values sum_m c_m m(node) for the 7 non-constant modes (the transpose of _walsh7:
+    the scatter that matches its gather)."""
     em = cy - cyz
     ep = cy + cyz
     pm = cx - cxz
@@ -244,7 +246,7 @@ def hex_forces(x, v, conn, Bj, V0, L0, hB, khg, H, S0old, chunk_lo, chunk_hi, ch
     nodal coordinates summed with the signs of xi, eta, zeta (_walsh7), so no per-node
     gradient is loaded or multiplied; the nodal forces come back through the same signs
     (_unwalsh).  ``L0`` = V0^(1/3), precomputed: the bulk-viscosity length would otherwise
-    cost a cube root per compressing element and step.
+    cost a cube root per element and step.
 
     slots[8e+a] = -f_int_a (force on the node).  Per chunk (fixed element ranges, so the
     result is independent of the thread count) ``partial[c]`` receives: elastic stored
