@@ -202,20 +202,6 @@ def _walsh7(a0, a1, a2, a3, a4, a5, a6, a7):
 
 
 @njit(**JIT_FAST)
-def _walsh3(a0, a1, a2, a3, a4, a5, a6, a7):
-    """Sums weighted by xi, eta, zeta."""
-    s00 = a1 + a0
-    d00 = a1 - a0
-    s10 = a2 + a3
-    d10 = a2 - a3
-    s01 = a5 + a4
-    d01 = a5 - a4
-    s11 = a6 + a7
-    d11 = a6 - a7
-    return (d11 + d01 + (d10 + d00), (s11 - s01) + (s10 - s00), (s11 + s01) - (s10 + s00))
-
-
-@njit(**JIT_FAST)
 def _unwalsh(cx, cy, cz, cxy, cyz, cxz, cxyz):
     """Nodal values sum_m c_m m(node) for the 7 non-constant modes (the transpose of _walsh7:
     the scatter that matches its gather)."""
@@ -235,6 +221,29 @@ def _unwalsh(cx, cy, cz, cxy, cyz, cxz, cxyz):
     Bmp = pp - rp
     Bpp = pp + rp
     return (Amm - Bmm, Amm + Bmm, Apm + Bpm, Apm - Bpm, Amp - Bmp, Amp + Bmp, App + Bpp, App - Bpp)
+
+
+@njit(**JIT_FAST)
+def _g_times_b(gx, gy, gz, b):
+    """G Bj (9-tuple, row major) from the xi, eta, zeta sums of each coordinate (rows of G) and
+    Bj as a 9-tuple."""
+    return (gx[0] * b[0] + gx[1] * b[3] + gx[2] * b[6], gx[0] * b[1] + gx[1] * b[4] + gx[2] * b[7],
+            gx[0] * b[2] + gx[1] * b[5] + gx[2] * b[8],
+            gy[0] * b[0] + gy[1] * b[3] + gy[2] * b[6], gy[0] * b[1] + gy[1] * b[4] + gy[2] * b[7],
+            gy[0] * b[2] + gy[1] * b[5] + gy[2] * b[8],
+            gz[0] * b[0] + gz[1] * b[3] + gz[2] * b[6], gz[0] * b[1] + gz[1] * b[4] + gz[2] * b[7],
+            gz[0] * b[2] + gz[1] * b[5] + gz[2] * b[8])
+
+
+@njit(**JIT_FAST)
+def _a_times_bt(A, b):
+    """A B^T for 9-tuples (row major)."""
+    return (A[0] * b[0] + A[1] * b[1] + A[2] * b[2], A[0] * b[3] + A[1] * b[4] + A[2] * b[5],
+            A[0] * b[6] + A[1] * b[7] + A[2] * b[8],
+            A[3] * b[0] + A[4] * b[1] + A[5] * b[2], A[3] * b[3] + A[4] * b[4] + A[5] * b[5],
+            A[3] * b[6] + A[4] * b[7] + A[5] * b[8],
+            A[6] * b[0] + A[7] * b[1] + A[8] * b[2], A[6] * b[3] + A[7] * b[4] + A[8] * b[5],
+            A[6] * b[6] + A[7] * b[7] + A[8] * b[8])
 
 
 @njit(parallel=True, **JIT_FAST)
@@ -307,36 +316,21 @@ def hex_forces(x, v, conn, Bj, V0, L0, hB, khg, H, S0old, chunk_lo, chunk_hi, ch
             n6 = conn[e, 6]
             n7 = conn[e, 7]
             # G (columns xi, eta, zeta) and the hourglass sums h_alpha.x of each coordinate, and
-            # the xi, eta, zeta sums of the velocities: F = G Bj, Fdot = Gv Bj
+            # the same sums of the velocities (only xi, eta, zeta used; LLVM drops the rest):
+            # F = G Bj, Fdot = Gv Bj
             gx = _walsh7(x[n0, 0], x[n1, 0], x[n2, 0], x[n3, 0], x[n4, 0], x[n5, 0], x[n6, 0], x[n7, 0])
             gy = _walsh7(x[n0, 1], x[n1, 1], x[n2, 1], x[n3, 1], x[n4, 1], x[n5, 1], x[n6, 1], x[n7, 1])
             gz = _walsh7(x[n0, 2], x[n1, 2], x[n2, 2], x[n3, 2], x[n4, 2], x[n5, 2], x[n6, 2], x[n7, 2])
-            ux = _walsh3(v[n0, 0], v[n1, 0], v[n2, 0], v[n3, 0], v[n4, 0], v[n5, 0], v[n6, 0], v[n7, 0])
-            uy = _walsh3(v[n0, 1], v[n1, 1], v[n2, 1], v[n3, 1], v[n4, 1], v[n5, 1], v[n6, 1], v[n7, 1])
-            uz = _walsh3(v[n0, 2], v[n1, 2], v[n2, 2], v[n3, 2], v[n4, 2], v[n5, 2], v[n6, 2], v[n7, 2])
-            b00 = Bj[e, 0, 0]
-            b01 = Bj[e, 0, 1]
-            b02 = Bj[e, 0, 2]
-            b10 = Bj[e, 1, 0]
-            b11 = Bj[e, 1, 1]
-            b12 = Bj[e, 1, 2]
-            b20 = Bj[e, 2, 0]
-            b21 = Bj[e, 2, 1]
-            b22 = Bj[e, 2, 2]
-            F = (gx[0] * b00 + gx[1] * b10 + gx[2] * b20, gx[0] * b01 + gx[1] * b11 + gx[2] * b21,
-                 gx[0] * b02 + gx[1] * b12 + gx[2] * b22,
-                 gy[0] * b00 + gy[1] * b10 + gy[2] * b20, gy[0] * b01 + gy[1] * b11 + gy[2] * b21,
-                 gy[0] * b02 + gy[1] * b12 + gy[2] * b22,
-                 gz[0] * b00 + gz[1] * b10 + gz[2] * b20, gz[0] * b01 + gz[1] * b11 + gz[2] * b21,
-                 gz[0] * b02 + gz[1] * b12 + gz[2] * b22)
-            Fd = (ux[0] * b00 + ux[1] * b10 + ux[2] * b20, ux[0] * b01 + ux[1] * b11 + ux[2] * b21,
-                  ux[0] * b02 + ux[1] * b12 + ux[2] * b22,
-                  uy[0] * b00 + uy[1] * b10 + uy[2] * b20, uy[0] * b01 + uy[1] * b11 + uy[2] * b21,
-                  uy[0] * b02 + uy[1] * b12 + uy[2] * b22,
-                  uz[0] * b00 + uz[1] * b10 + uz[2] * b20, uz[0] * b01 + uz[1] * b11 + uz[2] * b21,
-                  uz[0] * b02 + uz[1] * b12 + uz[2] * b22)
+            ux = _walsh7(v[n0, 0], v[n1, 0], v[n2, 0], v[n3, 0], v[n4, 0], v[n5, 0], v[n6, 0], v[n7, 0])
+            uy = _walsh7(v[n0, 1], v[n1, 1], v[n2, 1], v[n3, 1], v[n4, 1], v[n5, 1], v[n6, 1], v[n7, 1])
+            uz = _walsh7(v[n0, 2], v[n1, 2], v[n2, 2], v[n3, 2], v[n4, 2], v[n5, 2], v[n6, 2], v[n7, 2])
+            b = (Bj[e, 0, 0], Bj[e, 0, 1], Bj[e, 0, 2], Bj[e, 1, 0], Bj[e, 1, 1], Bj[e, 1, 2],
+                 Bj[e, 2, 0], Bj[e, 2, 1], Bj[e, 2, 2])
+            F = _g_times_b(gx, gy, gz, b)
+            Fd = _g_times_b(ux, uy, uz, b)
             # hourglass q_alpha = (h_alpha.x - F hX_alpha)/8 = (h_alpha.x - G hB_alpha)/8, Q = k q,
             # first, so that the butterfly sums are dead before the stress update
+            # (the four modes written out: a helper per mode ran ~3 % slower, harness A/B)
             k = khg[e]
             q00 = 0.0
             q01 = 0.0
@@ -494,15 +488,7 @@ def hex_forces(x, v, conn, Bj, V0, L0, hB, khg, H, S0old, chunk_lo, chunk_hi, ch
                  vol0 * (Svol[4] + fel * Sdev[4] + hn4 + Sd[4]), vol0 * (Svol[5] + fel * Sdev[5] + hn5 + Sd[5]))
             T = f_times_sym(F, S)        # V0 P
             # U = V0 P Bj^T: the scatter through the butterfly then needs only U xi_a
-            U0 = T[0] * b00 + T[1] * b01 + T[2] * b02
-            U1 = T[0] * b10 + T[1] * b11 + T[2] * b12
-            U2 = T[0] * b20 + T[1] * b21 + T[2] * b22
-            U3 = T[3] * b00 + T[4] * b01 + T[5] * b02
-            U4 = T[3] * b10 + T[4] * b11 + T[5] * b12
-            U5 = T[3] * b20 + T[4] * b21 + T[5] * b22
-            U6 = T[6] * b00 + T[7] * b01 + T[8] * b02
-            U7 = T[6] * b10 + T[7] * b11 + T[8] * b12
-            U8 = T[6] * b20 + T[7] * b21 + T[8] * b22
+            U0, U1, U2, U3, U4, U5, U6, U7, U8 = _a_times_bt(T, b)
             if k > 0.0:
                 # U -= (1/8) sum_alpha Q_alpha (x) hB_alpha  (q holds Q/8); hB is read again
                 # rather than kept in registers through the stress update

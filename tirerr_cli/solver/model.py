@@ -391,10 +391,7 @@ class Model:
         self.n_hex = len(conn)
         if conn.size and (conn.min() < 0 or conn.max() >= N):
             raise ValueError("hex connectivity refers to a missing node")
-        ref = hex8.reference_data(X, conn) if len(conn) else {
-            "dN": np.zeros((0, 8, 3)), "V0": np.zeros(0), "hX": np.zeros((0, 4, 3)), "vol": np.zeros(0),
-            "mass_w": np.zeros((0, 8)), "lchar": np.zeros(0), "gradsq": np.zeros(0),
-            "Bj": np.zeros((0, 3, 3)), "hB": np.zeros((0, 4, 3))}
+        ref = hex8.reference_data(X, conn)          # empty arrays when there are no hexes
         self._href = ref
         self._hconn = conn
         self._hmat = mat
