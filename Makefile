@@ -9,7 +9,7 @@ SURFACES ?= smooth_runway rough_runway
 SWEEP_BASE ?= configs/quickstart.yaml
 PYTEST_ARGS ?=
 
-.PHONY: test test-fast run bench lint clean verify sweep paper cleats install
+.PHONY: test test-fast run bench lint clean verify sweep paper paper-quick paper-flat cleats install
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -56,9 +56,17 @@ $(SWEEP_POINTS): sweep-%: $(STAMP)
 	  --set vehicle.speed_kmh=$(word 1,$(subst -, ,$*)) --set road.surface=$(word 2,$(subst -, ,$*)) \
 	  --set name=$(word 2,$(subst -, ,$*))_$(word 1,$(subst -, ,$*)) --out runs/sweep/$*
 
-## make paper: the paper's whole study into one sweep report
+## make paper: the paper's whole study into one sweep report (5 road seeds per point: ensemble.csv)
 paper: $(STAMP)
 	$(BIN)/tirerr sweep configs/sweeps/paper.yaml
+
+## make paper-quick: the same grid and seeds on the quick-start mesh (about an hour on 2 cores)
+paper-quick: $(STAMP)
+	$(BIN)/tirerr sweep configs/sweeps/paper_grid_quickstart.yaml
+
+## make paper-flat: the start / stationarity check on the paper mesh, flat road at 30/60/90 km/h
+paper-flat: $(STAMP)
+	$(BIN)/tirerr sweep configs/sweeps/paper_flat.yaml
 
 ## make cleats: the cleat validation (P Figs 4-6) on the paper mesh
 cleats: $(STAMP)

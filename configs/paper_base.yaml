@@ -11,7 +11,7 @@ tyre:
   mesh: {circumferential_elements: 90, tread_layers: 2, sidewall_layers: 1, target_size_mm: 8, min_layer_mm: 2.0}
 vehicle:
   speed_kmh: 30
-  chassis_mass_kg: 306
+  wheel_load_n: 3000
   gravity_m_s2: 9.8
   suspension: {stiffness_n_per_m: 30000, damping_ns_per_m: 1500}
 road:
@@ -19,8 +19,9 @@ road:
   surface: rough_runway
   seed: 1
   spacing_mm: 5
-  flat_length_m: 2.0
-  transition_length_m: 2.3
+  flat_length_m: auto       # v x 0.38 s, the ring-down of the rolling start (road/schema.py)
+  transition_length_m: auto
+  transition_revolutions: 1          # one revolution after the fade-in starts (2.3 m)
   calc_revolutions: 3
   run_out_m: 0.3
 contact: {friction: 1.0}

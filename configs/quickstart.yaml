@@ -16,7 +16,7 @@ tyre:
 
 vehicle:
   speed_kmh: 30
-  chassis_mass_kg: 306               # 306 kg × 9.8 m/s² = 3000 N (P Fig. 10)
+  wheel_load_n: 3000                 # the static road load (P: 3000 N); the chassis mass is derived
   gravity_m_s2: 9.8
   suspension: {stiffness_n_per_m: 30000, damping_ns_per_m: 1500}
 
@@ -25,8 +25,9 @@ road:
   surface: rough_runway
   seed: 1
   spacing_mm: 5
-  flat_length_m: 1.0                 # the static load step starts the chassis at equilibrium
-  transition_length_m: 1.2
+  flat_length_m: auto               # v x 0.38 s: the rolling start rings down (road/schema.py)
+  transition_length_m: auto
+  transition_revolutions: 1          # one revolution after the fade-in starts (2.3 m)
   calc_revolutions: 3
   run_out_m: 0.3
 

@@ -34,7 +34,7 @@ STAGES: tuple[Stage, ...] = (
     Stage(
         "gen-road",
         "road.h5",
-        ("road", "vehicle.speed_kmh", "vehicle.chassis_mass_kg", "vehicle.suspension.stiffness_n_per_m", "tyre.size"),
+        ("road", "vehicle.speed_kmh", "tyre.size"),
         (),
         ".road.stage",
     ),

@@ -1,8 +1,10 @@
-# The paper's study (P Figs 13, 17, 18): speeds 30/60/90 km/h on the smooth and rough runway.
+# The paper's study (P Figs 13, 17, 18): speeds 30/60/90 km/h on the smooth and rough runway,
+# five road seeds per point: ensemble.csv and the sweep report give the mean with its Student-t
+# 95 % interval and say where CRR rises or falls with speed at 95 % confidence (PHYSICS §5.3).
 name: paper
 base: ../paper_base.yaml
 grid:
   vehicle.speed_kmh: [30, 60, 90]
   road.surface: [smooth_runway, rough_runway]
-  road.seed: [1]
+  road.seed: [1, 2, 3, 4, 5]
 workers: 1

@@ -1,10 +1,10 @@
-# The paper's grid (P Figs 13, 17, 18: 30/60/90 km/h on the smooth and rough runway) on the
-# quick-start model: coarse mesh and short road, so the whole grid runs in well under an hour
-# on 2 cores. `make paper` runs the same grid at paper fidelity (configs/paper_base.yaml).
+# The paper's grid (P Figs 13, 17, 18: 30/60/90 km/h on the smooth and rough runway, five road
+# seeds per point) on the quick-start model: coarse mesh, so the whole ensemble runs in about
+# an hour on 2 cores. `make paper` runs the same grid at paper fidelity (configs/paper_base.yaml).
 name: paper_grid_quickstart
 base: ../quickstart.yaml
 grid:
   vehicle.speed_kmh: [30, 60, 90]
   road.surface: [smooth_runway, rough_runway]
-  road.seed: [1]
-workers: 2
+  road.seed: [1, 2, 3, 4, 5]
+workers: 1

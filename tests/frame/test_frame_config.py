@@ -55,6 +55,12 @@ def test_set_into_a_value_is_an_error():
         ({"road": {"surface": "moon"}}, "road.surface"),
         ({"tyre": {"size": "big"}}, "tyre.size"),
         ({"road": {"band_cycles_per_m": [2, 1]}}, "band_cycles_per_m"),
+        ({"vehicle": {"wheel_load_n": 0}}, "vehicle.wheel_load_n"),
+        ({"vehicle": {"wheel_load_n": -3000}}, "vehicle.wheel_load_n"),
+        # a chassis that alone weighs more than the load cannot give it
+        ({"vehicle": {"wheel_load_n": 3000, "chassis_mass_kg": 320}}, "cannot give this load"),
+        ({"vehicle": {"wheel_load_n": 100, "rim_mass_kg": 12}}, "no chassis mass can give it"),
+        ({"vehicle": {"chassis_mass_kg": "heavy"}}, "vehicle.chassis_mass_kg"),
     ],
 )
 def test_bad_values_name_the_key(tmp_path, data, needle):

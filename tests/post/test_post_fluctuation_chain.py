@@ -1,22 +1,17 @@
 """The fluctuation keys of a real (tiny) run against a direct recomputation from sim.h5, and
 the report's spectrum figure and paragraph made from what postprocess stored."""
 
-import json
 
 import h5py
 import numpy as np
 import pytest
 
 from tirerr_cli.post import metrics
-from tirerr_cli.post.stage import read_history
 
 
-def test_fluctuation_keys_match_the_histories(tiny_chain):
+def test_fluctuation_keys_match_the_histories(tiny_chain, tiny_results):
     _cfg, run = tiny_chain
-    res = json.loads((run / "results.json").read_text())
-    h = read_history(run / "sim.h5")
-    x = h["x_m"] - h["x_m"][0]
-    lo, hi = res["revolution_bounds_m"][0][0], res["revolution_bounds_m"][-1][1]
+    res, h, x, (lo, hi) = tiny_results
     sel = (x >= lo) & (x <= hi)
     if sel.sum() < 16:
         pytest.skip("tiny run: too few history samples in the calculation window")

@@ -104,3 +104,25 @@ def test_fluctuation_finds_the_tone_and_the_abs_mean():
     assert fl["gaussian_abs_mean"] == pytest.approx(rr, rel=0.01)
     with pytest.raises(ValueError):
         metrics.fluctuation(t, x, fx, 1e6, 2e6)
+
+
+def test_window_mean_is_the_travel_average():
+    x = np.linspace(0.0, 4.0, 401)
+    y = 3000.0 + 50.0 * np.sin(2 * np.pi * x)  # whole periods between 0.5 and 2.5
+    assert metrics.window_mean(x, y, 0.5, 2.5) == pytest.approx(3000.0, rel=1e-6)
+    # a linear ramp: the mean is the value at the middle of the window, ends interpolated
+    assert metrics.window_mean(x, 10.0 * x, 0.123, 3.377) == pytest.approx(10.0 * 1.75, rel=1e-12)
+    with pytest.raises(ValueError):
+        metrics.window_mean(x, y, 2.0, 2.0)
+
+
+def test_stationarity_sees_a_decaying_oscillation():
+    x = np.linspace(0.0, 9.0, 9001)
+    steady = 10.0 + 5.0 * np.sin(2 * np.pi * 7 * x)
+    b = [(0.0, 3.0), (3.0, 6.0), (6.0, 9.0)]
+    st = metrics.stationarity(x, steady, b)
+    assert abs(st["fx_mean_drift"]) < 1e-3 and abs(st["fx_std_drift"]) < 1e-3
+    ringing = steady + 40.0 * np.exp(-x / 2.0) * np.sin(2 * np.pi * 1.3 * x)
+    st = metrics.stationarity(x, ringing, b)
+    assert st["fx_std_drift"] < -0.5  # the ring-down shows as a falling deviation
+    assert len(st["fx_mean_per_revolution_n"]) == 3

@@ -49,7 +49,7 @@ def test_sweep_runs_grid_survives_failure_and_skips_finished(sweep_file):
     assert rows[0]["status"] == "ok" and float(rows[0]["crr_effective"]) > 0
     assert rows[1]["status"].startswith("failed") and "blew up" in rows[1]["status"]
     assert (out / "report" / "index.html").is_file()
-    assert (out / "summary_by_condition.csv").is_file()
+    assert (out / "ensemble.csv").is_file()
     wall_first = float(rows[0]["wall_s"])
     res = runner.invoke(app, ["sweep", str(sw), "--out", str(out)])
     assert res.exit_code == 0

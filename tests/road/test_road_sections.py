@@ -30,18 +30,12 @@ def test_calc_length_is_revolutions_of_the_circumference(revs):
 
 
 def test_auto_lengths_follow_the_documented_rules():
-    cfg = validate(
-        {
-            "vehicle": {
-                "speed_kmh": 60,
-                "chassis_mass_kg": 306,
-                "suspension": {"stiffness_n_per_m": 30000},
-            }
-        }
-    )
+    cfg = validate({"vehicle": {"speed_kmh": 60}})
     sec = road_sections(cfg)
-    t_n = 2 * math.pi * math.sqrt(306 / 30000)
-    assert sec.flat_length_m == pytest.approx(60 / 3.6 * 2 * t_n, rel=1e-12)
+    # v times the ring-down 3 / (2 pi zeta f0) of a 25 Hz mode at zeta = 0.05 (PHYSICS §5.3)
+    t_ring = 3 / (2 * math.pi * 0.05 * 25.0)
+    assert sec.flat_length_m == pytest.approx(60 / 3.6 * t_ring, rel=2e-3)
+    assert road_sections(validate({"vehicle": {"speed_kmh": 60}, "road": {"flat_time_s": 1.0}})).flat_length_m == pytest.approx(60 / 3.6)
     assert sec.transition_length_m == pytest.approx(2 * math.pi * 0.7392, rel=1e-12)
     assert sec.fade_in_length_m == pytest.approx(0.5 * sec.transition_length_m)
     # the flat length grows linearly with speed (P Fig. 13); the transition does not change

@@ -111,8 +111,9 @@ def test_cleat_force_peaks_grow_with_height(upstream, tmp_path):
             x = f["history/x_m"][()]
             fz = f["history/spindle_fz_n"][()]
             fx = f["history/spindle_fx_n"][()]
+            w_c = f["checks"].attrs["chassis_weight_n"]  # the suspension's static force
             on = x > 0.2  # after the rolling start has settled, around the cleat at 0.3 m
-            peaks[h] = (fz[on].max() - 3000.0, fx[on].max(), fx[on].min())
+            peaks[h] = (fz[on].max() - w_c, fx[on].max(), fx[on].min())
     assert peaks[25][0] > peaks[10][0] > 0
     assert peaks[25][1] > peaks[10][1] > 0
     assert peaks[25][2] < peaks[10][2] < 0

@@ -78,10 +78,16 @@ def revolution_bounds(
     return bounds
 
 
-def effective_rr(x_m, fx_n, rim_angle_rad, x_start: float, n_rev: int = 3) -> dict:
-    """RR_e = (RR_1 + RR_2 + RR_3)/3 over three revolutions (P 22), with the signed metric beside it."""
-    e = energy_abs_fx(x_m, fx_n)
-    w = work_signed_fx(x_m, fx_n)
+def effective_rr(x_m, fx_n, rim_angle_rad, x_start: float, n_rev: int = 3,
+                 abs_work_j=None, signed_work_j=None) -> dict:
+    """RR_e = (RR_1 + RR_2 + RR_3)/3 over three revolutions (P 22), with the signed metric beside it.
+
+    ``abs_work_j`` / ``signed_work_j``: running integrals sum |Fx| |dUx| and sum Fx dUx taken
+    over every solver step (PHYSICS §5.2), on the samples of x; without them the integrals
+    are formed from the samples of Fx (trapezoid), which misses force content above the
+    sampling Nyquist."""
+    e = energy_abs_fx(x_m, fx_n) if abs_work_j is None else np.asarray(abs_work_j, float)
+    w = work_signed_fx(x_m, fx_n) if signed_work_j is None else np.asarray(signed_work_j, float)
     b = revolution_bounds(x_m, rim_angle_rad, x_start, n_rev)
     per_rev = [rr_over(x_m, e, lo, hi) for lo, hi in b]
     signed = [rr_over(x_m, w, lo, hi) for lo, hi in b]
@@ -188,4 +194,43 @@ def fluctuation(t_s: np.ndarray, x_m: np.ndarray, y: np.ndarray, x0: float, x1: 
         "psd_resolution_hz": float(fs / n),
         "psd_f_hz": freq,
         "psd": psd,
+    }
+
+
+def window_mean(x_m: np.ndarray, y: np.ndarray, x0: float, x1: float) -> float:
+    """Mean of y over the travel window [x0, x1]: (1/L) ∫ y dx, trapezoid on the samples, with
+    the ends interpolated (the CRR denominator, PHYSICS §5.1)."""
+    x = np.asarray(x_m, float)
+    f = np.asarray(y, float)
+    if not x1 > x0:
+        raise ValueError(f"empty interval [{x0}, {x1}]")
+    inner = (x > x0) & (x < x1)
+    xs = np.concatenate(([x0], x[inner], [x1]))
+    fs = np.concatenate(([np.interp(x0, x, f)], f[inner], [np.interp(x1, x, f)]))
+    return float(np.sum(0.5 * (fs[1:] + fs[:-1]) * np.diff(xs)) / (x1 - x0))
+
+
+def stationarity(x_m: np.ndarray, fx_n: np.ndarray, bounds: list[tuple[float, float]]) -> dict:
+    """Per-revolution mean and standard deviation of Fx over the calculation revolutions and their
+    relative drift, (last - first) / |mean over the revolutions| (PHYSICS §5.3): a start transient
+    that has not decayed, or a state still building up, shows as a drift."""
+    x = np.asarray(x_m, float)
+    f = np.asarray(fx_n, float)
+    means, stds = [], []
+    for lo, hi in bounds:
+        sel = (x >= lo) & (x < hi)
+        if sel.sum() < 2:
+            raise ValueError(f"fewer than 2 samples in the revolution [{lo:.3f}, {hi:.3f}] m")
+        means.append(float(f[sel].mean()))
+        stds.append(float(f[sel].std()))
+
+    def drift(v):
+        ref = abs(float(np.mean(v)))
+        return float((v[-1] - v[0]) / ref) if ref > 0 else float("nan")
+
+    return {
+        "fx_mean_per_revolution_n": means,
+        "fx_std_per_revolution_n": stds,
+        "fx_mean_drift": drift(means),
+        "fx_std_drift": drift(stds),
     }

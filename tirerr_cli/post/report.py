@@ -58,6 +58,64 @@ def _fluctuation_text(res: dict) -> str:
     )
 
 
+def loss_components(loss: dict) -> dict[str, float]:
+    """The loss split of results.json (loss_per_m_j) as named parts in J/m: the tyre's losses by
+    source and component, the suspension damper, the change of stored energy and the work of
+    gravity and pressure (negative: energy they put in), which add up to the rig's work."""
+    out: dict[str, float] = {}
+    for src, label in (("prony", "Prony"), ("rayleigh", "Rayleigh"), ("bulk_viscosity", "bulk viscosity")):
+        for comp, val in (loss.get(src) or {}).items():
+            out[f"{label} {comp}"] = float(val)
+    for key, label in (("rayleigh_mass", "Rayleigh (mass)"), ("friction", "friction"),
+                       ("contact_damping", "contact damping"), ("suspension_damper", "suspension damper"),
+                       ("stored_change", "stored energy change"),
+                       ("other_external_work", "work of gravity and pressure (-)")):
+        if key in loss:
+            out[label] = -float(loss[key]) if key == "other_external_work" else float(loss[key])
+    return out
+
+
+def _loss_section(res: dict, plt, save_figure, fig_dir: Path):
+    """Table and stacked bar of where the energy goes (PHYSICS §5.4); ('', None) if absent."""
+    from ..report.html import table
+
+    loss = res.get("loss_per_m_j")
+    if not isinstance(loss, dict):
+        return "", None
+    parts = loss_components(loss)
+    fz = res["fz_n"]
+    L = res["calc_length_m"]
+    n_rev = max(len(res.get("rr_per_revolution_n", [])), 1)
+    rows = [[k, v, v * L / n_rev, v / fz] for k, v in parts.items()]
+    rows.append(["tyre's own losses (sum of the rows above the suspension damper)", loss["tyre_total"],
+                 loss["tyre_total"] * L / n_rev, res["crr_tyre_loss"]])
+    rows.append(["rig work (signed mean Fx)", res["rr_signed_mean_n"], res["rr_signed_mean_n"] * L / n_rev,
+                 res["crr_signed"]])
+    body = ("<h3>Where the energy goes</h3><p>Per metre and per revolution over the calculation "
+            "revolutions, and per metre over Fz (PHYSICS §5.4). Hourglass energy is stored elastic "
+            "energy of the stabilisation and is counted with the stored terms. The tyre's own losses "
+            f"over Fz give <b>crr_tyre_loss = {res['crr_tyre_loss']:.5f}</b> (what a drum measures on a "
+            "flat road); the suspension damper's share is a vehicle loss.</p>")
+    body += table(["term", "J/m", "J per revolution", "per metre / Fz"], rows, fmt="{:.4g}")
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    pos = neg = 0.0
+    for k, v in parts.items():
+        ax.bar([0], [v / fz], bottom=[pos if v >= 0 else neg], label=k, width=0.5)
+        if v >= 0:
+            pos += v / fz
+        else:
+            neg += v / fz
+    ax.plot([0], [res["crr_signed"]], "k_", ms=40, mew=2, label="CRR signed (rig work)")
+    ax.set_xticks([])
+    ax.set_xlim(-1, 2.5)
+    ax.set_ylabel("energy per metre / Fz")
+    ax.legend(fontsize=7, loc="upper right")
+    fig_ = (save_figure(fig, fig_dir / "post_loss_split.png"),
+            "Where the rig's work goes: the tyre's losses by source and component, the suspension "
+            "damper and the change of stored energy, per metre over Fz.")
+    return body, fig_
+
+
 def section(cfg, run_dir: Path, fig_dir: Path):
     res_path = Path(run_dir) / "results.json"
     sim_path = Path(run_dir) / "sim.h5"
@@ -71,14 +129,15 @@ def section(cfg, run_dir: Path, fig_dir: Path):
     h = read_history(sim_path)
     x = h["x_m"] - h["x_m"][0]
     fz_n = res["fz_n"]
+    w_c = res.get("chassis_weight_n", fz_n)
     k = cfg.vehicle.suspension.stiffness_n_per_m
     figs = []
 
     # Fig. 12: chassis settling on the flat length
     fig, ax = plt.subplots(figsize=(8, 3.6))
-    dev_mm = (h["spindle_fz_n"] - fz_n) / k * 1e3
+    dev_mm = (h["spindle_fz_n"] - w_c) / k * 1e3
     ax.plot(x, dev_mm, lw=1, label="chassis deviation from static equilibrium")
-    band = 0.05 * fz_n / k * 1e3
+    band = 0.05 * w_c / k * 1e3
     ax.axhspan(-band, band, color="g", alpha=0.15, label="±5 % of mg/k")
     if np.isfinite(res["flat_length_m"]):
         ax.axvline(res["flat_length_m"], color="k", ls="--", label=f"settled (point D) {res['flat_length_m']:.2f} m")
@@ -90,13 +149,15 @@ def section(cfg, run_dir: Path, fig_dir: Path):
     figs.append((save_figure(fig, fig_dir / "post_settling.png"), "Chassis settling on the flat length (P Fig. 12)."))
 
     # Figs 14-15: RR along the road
-    e = metrics.energy_abs_fx(x, h["spindle_fx_n"])
+    if "rr_abs_work_j" in h:  # the integrals over every solver step (PHYSICS §5.2)
+        e, w = h["rr_abs_work_j"], h["rr_signed_work_j"]
+    else:
+        e, w = metrics.energy_abs_fx(x, h["spindle_fx_n"]), metrics.work_signed_fx(x, h["spindle_fx_n"])
     xr, rr = metrics.rr_running(x, e, res["flat_length_configured_m"])
-    w = metrics.work_signed_fx(x, h["spindle_fx_n"])
     xs, rs = metrics.rr_running(x, w, res["flat_length_configured_m"])
     fig, axs = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     axs[0].plot(x, h["spindle_fx_n"], lw=0.6, label="spindle Fx")
-    axs[0].plot(x, h["spindle_fz_n"] - fz_n, lw=0.6, label="spindle Fz − mg")
+    axs[0].plot(x, h["spindle_fz_n"] - w_c, lw=0.6, label="spindle Fz − chassis weight")
     axs[0].set_ylabel("force (N)")
     axs[0].legend(fontsize=8)
     axs[1].plot(xr, rr, label="RR(x) = Σ|Fx||Δx| / L (P 3-4)")
@@ -126,11 +187,16 @@ def section(cfg, run_dir: Path, fig_dir: Path):
     figs.append((save_figure(fig, fig_dir / "post_rim_rotation.png"), "Rim rotation; the calculation revolutions start at the black line (P Fig. 16)."))
 
     rows = [
+        ["Fz: mean road normal force over the calculation revolutions, the CRR denominator (N)",
+         f"{fz_n:.1f}"],
+        ["static road load at the end of the load step (N); configured wheel load (N)",
+         f"{res.get('fz_static_n', float('nan')):.1f}; {res.get('wheel_load_n', float('nan')):.0f}"],
         ["RR per revolution (N)", ", ".join(f"{r:.2f}" for r in res["rr_per_revolution_n"])],
         ["effective RR, RR_e (N) (P 22)", f"{res['rr_effective_n']:.2f}"],
         ["CRR = RR_e / Fz", f"{res['crr_effective']:.5f}"],
         ["signed mean Fx (N)", f"{res['rr_signed_mean_n']:.2f}"],
         ["CRR from signed mean", f"{res['crr_signed']:.5f}"],
+        ["CRR from the tyre's own losses (crr_tyre_loss)", f"{res.get('crr_tyre_loss', float('nan')):.5f}"],
         ["Wong flat-road f_r (P 23)", f"{res['wong_fr']:.5f}"],
         ["flat length measured / configured (m)", f"{res['flat_length_m']:.2f} / {res['flat_length_configured_m']:.2f}"],
         ["transition length measured / configured (m)", f"{res['transition_length_m']:.2f} / {res['transition_length_configured_m']:.2f}"],
@@ -157,4 +223,8 @@ def section(cfg, run_dir: Path, fig_dir: Path):
         "when Fx changes sign, so on a rough road it exceeds the dissipated energy.</p>"
     )
     body += _fluctuation_text(res)
+    lbody, lfig = _loss_section(res, plt, save_figure, fig_dir)
+    body += lbody
+    if lfig is not None:
+        figs.append(lfig)
     return Section("Rolling resistance", body, figs)

@@ -1,7 +1,10 @@
 """postprocess: RUN/sim.h5 + RUN/road.h5 -> RUN/results.h5 and RUN/results.json (PHYSICS §5).
 
 The paper's metric (P 3, 4, 21, 22) and, beside it, the signed mean Fx and an energy audit
-per metre over the calculation revolutions.
+per metre over the calculation revolutions. Every CRR divides by the mean road normal force
+over its own window (PHYSICS §5.1); the RR integrals are the solver's running sums over every
+step (§5.2); `stationarity` gives the per-revolution Fx statistics and their drift (§5.3);
+`loss_per_m_j` and `crr_tyre_loss` say where the rig's work goes (§5.4).
 """
 
 from __future__ import annotations
@@ -20,20 +23,57 @@ DISSIPATIONS = {
     "friction_j": "friction",
     "suspension_j": "suspension damper",
     "contact_damping_j": "contact damping",
-    "artificial_j": "hourglass (artificial)",
 }
-STORED = ("kinetic_j", "internal_j", "contact_j", "spring_j")
+# Stored energies (hourglass energy is elastic energy of the stabilisation, not a loss: PHYSICS §5.4)
+STORED = {"kinetic_j": "kinetic", "internal_j": "internal (elastic + Prony branches)",
+          "artificial_j": "hourglass", "contact_j": "contact penalty", "spring_j": "suspension spring"}
 OTHER_WORK = ("gravity_work_j", "pressure_work_j")
 
 
 def read_history(path) -> dict[str, np.ndarray]:
     with h5py.File(path, "r") as f:
         h = {k: f["history"][k][()] for k in f["history"] if isinstance(f["history"][k], h5py.Dataset)}
-        h["energy"] = {k: f["history/energy"][k][()] for k in f["history/energy"]}
+        ge = f["history/energy"]
+        h["energy"] = {k: ge[k][()] for k in ge if isinstance(ge[k], h5py.Dataset)}
+        h["energy_by_component"] = {
+            comp: {k: g[k][()] for k in g} for comp, g in ge.get("by_component", {}).items()}
         h["attrs"] = dict(f.attrs)
         if "checks" in f:
             h["checks"] = dict(f["checks"].attrs)
     return h
+
+
+def loss_split(per_m, energy: dict, by_component: dict) -> dict:
+    """Where the rig's work per metre goes (PHYSICS §5.4): the tyre's own losses by source and
+    component, the suspension damper, and the change of stored energy, each per metre over the
+    window (``per_m`` maps a cumulative history to J/m)."""
+    prony = {c: per_m(d["viscous_j"]) for c, d in by_component.items() if "viscous_j" in d}
+    bulk = {c: per_m(d["bulk_viscosity_j"]) for c, d in by_component.items() if "bulk_viscosity_j" in d}
+    # the element damping work holds Rayleigh beta and bulk viscosity; mass-proportional
+    # (alpha) damping acts on the nodes and is what the total has beyond the elements'
+    beta = {c: per_m(d["damping_j"] - d["bulk_viscosity_j"]) for c, d in by_component.items()
+            if "damping_j" in d and "bulk_viscosity_j" in d}
+    elem_damp = sum(per_m(d["damping_j"]) for d in by_component.values() if "damping_j" in d)
+    out: dict = {
+        "prony": prony,
+        "rayleigh": beta,
+        "bulk_viscosity": bulk,
+        "rayleigh_mass": per_m(energy["damping_j"]) - elem_damp if "damping_j" in energy else 0.0,
+        "friction": per_m(energy["friction_j"]) if "friction_j" in energy else 0.0,
+        "contact_damping": per_m(energy["contact_damping_j"]) if "contact_damping_j" in energy else 0.0,
+    }
+    if not by_component:  # an older sim.h5: the totals only
+        out["prony"] = {"all": per_m(energy["viscous_j"])}
+        out["rayleigh"] = {"all": per_m(energy["damping_j"])}
+        out["rayleigh_mass"] = 0.0
+    out["tyre_total"] = (sum(out["prony"].values()) + sum(out["rayleigh"].values())
+                         + sum(out["bulk_viscosity"].values()) + out["rayleigh_mass"]
+                         + out["friction"] + out["contact_damping"])
+    out["suspension_damper"] = per_m(energy["suspension_j"]) if "suspension_j" in energy else 0.0
+    stored = {STORED[k].split(" ")[0]: per_m(energy[k]) for k in STORED if k in energy}
+    out["stored_change_by_kind"] = stored
+    out["stored_change"] = sum(stored.values())
+    return out
 
 
 def read_road_attrs(path) -> dict:
@@ -43,23 +83,38 @@ def read_road_attrs(path) -> dict:
 
 def compute(cfg, hist: dict, road: dict) -> dict:
     v = cfg.vehicle
-    fz_n = v.chassis_mass_kg * v.gravity_m_s2
+    checks = hist.get("checks", {})
     x = hist["x_m"] - hist["x_m"][0]
     fx = hist["spindle_fx_n"]
     n_rev = int(round(cfg.road.calc_revolutions))
     calc_start = float(road["calc_start_m"])
+    # the paper's integral and the signed one over every solver step (PHYSICS §5.2), when the
+    # simulation wrote them; else from the samples
+    per_step = "rr_abs_work_j" in hist and "rr_signed_work_j" in hist
     try:
-        eff = metrics.effective_rr(x, fx, hist["rim_angle_rad"], calc_start, n_rev)
+        eff = metrics.effective_rr(
+            x, fx, hist["rim_angle_rad"], calc_start, n_rev,
+            abs_work_j=hist["rr_abs_work_j"] if per_step else None,
+            signed_work_j=hist["rr_signed_work_j"] if per_step else None)
     except ValueError as exc:
         raise ConfigError(f"postprocess: {exc}; lengthen the road or the simulation") from None
     lo, hi = eff["revolution_bounds_m"][0][0], eff["revolution_bounds_m"][-1][1]
     L = hi - lo
+    # every CRR divides by the mean road normal force over its own window (PHYSICS §5.1)
+    fz_n = metrics.window_mean(x, hist["contact_force_n"], lo, hi)
+    fz_static = float(checks.get("static_road_load_n", checks.get("static_contact_force_n", float("nan"))))
+    chassis_weight = float(checks.get("chassis_weight_n", fz_static))
+    try:
+        stat = metrics.stationarity(x, fx, eff["revolution_bounds_m"])
+    except ValueError:
+        stat = {}
 
     def per_m(arr):
         a0, a1 = np.interp([lo, hi], x, arr)
         return float((a1 - a0) / L)
 
     en = hist["energy"]
+    loss = loss_split(per_m, en, hist.get("energy_by_component", {}))
     energy_per_m = {k: per_m(en[k]) for k in DISSIPATIONS if k in en}
     stored = sum(en[k] for k in STORED if k in en)
     energy_per_m["stored_change"] = per_m(stored) if np.ndim(stored) else 0.0
@@ -70,18 +125,21 @@ def compute(cfg, hist: dict, road: dict) -> dict:
     energy_per_m["balance_rhs"] = dissip + energy_per_m["stored_change"] - energy_per_m["other_external_work"]
     energy_per_m["dissipation_total"] = dissip
     signed = eff["rr_signed_mean_n"]
+    loss["other_external_work"] = energy_per_m["other_external_work"]
+    loss["rig_work"] = signed
     audit_err = (energy_per_m["balance_rhs"] - signed) / max(abs(signed), 1e-12)
 
-    # Flat length: chassis deviation from static equilibrium (suspension force = m g).
+    # Flat length: chassis deviation from static equilibrium (suspension force = chassis weight).
     k = v.suspension.stiffness_n_per_m
-    preload_m = fz_n / k
-    dev = (hist["spindle_fz_n"] - fz_n) / k
+    preload_m = chassis_weight / k
+    dev = (hist["spindle_fz_n"] - chassis_weight) / k
     flat_cfg = float(road["flat_length_m"])
     flat_meas = metrics.settle_length(x, dev, preload_m, 0.05, x_end=flat_cfg)
     crossings = metrics.equilibrium_crossings(x[x <= flat_cfg], dev[x <= flat_cfg])
     # Transition: running RR from the start of the transition becomes steady (±5 %).
     x_tr = float(road["flat_length_m"])
-    xr, rr = metrics.rr_running(x, metrics.energy_abs_fx(x, fx), x_tr)
+    e_abs = hist["rr_abs_work_j"] - hist["rr_abs_work_j"][0] if per_step else metrics.energy_abs_fx(x, fx)
+    xr, rr = metrics.rr_running(x, e_abs, x_tr)
     trans_meas = metrics.steady_length(xr[xr <= hi], rr[xr <= hi], x_tr, 0.05)
     # how much Fx and the rim's spin rate fluctuate over the calculation revolutions (a common
     # spectral peak names the wheel's rotational mode); the Fx spectrum goes to results.h5
@@ -121,6 +179,16 @@ def compute(cfg, hist: dict, road: dict) -> dict:
         "rim_omega_std_rad_s": flw.get("std", nan),
         "rim_omega_peak_frequency_hz": flw.get("peak_frequency_hz", nan),
         "fz_n": fz_n,
+        "fz_static_n": fz_static,
+        "chassis_weight_n": chassis_weight,
+        "wheel_load_n": float(v.wheel_load_n),
+        "rr_integrals": "per_step" if per_step else "history_samples",
+        "crr_tyre_loss": loss["tyre_total"] / fz_n,
+        "loss_per_m_j": loss,
+        "loss_per_revolution_j": {"tyre_total": loss["tyre_total"] * L / n_rev,
+                                  "suspension_damper": loss["suspension_damper"] * L / n_rev,
+                                  "stored_change": loss["stored_change"] * L / n_rev},
+        "stationarity": stat,
         "speed_kmh": v.speed_kmh,
         "wong_fr": metrics.wong_fr(v.speed_kmh),
         "surface": str(road.get("surface", cfg.road.surface)),
@@ -129,24 +197,31 @@ def compute(cfg, hist: dict, road: dict) -> dict:
     return res, spectra["fx"]
 
 
+def _write_attrs(g, res: dict) -> None:
+    """results.json's keys as attributes; a dict becomes a group (nested dicts nest)."""
+    for k, val in res.items():
+        if isinstance(val, dict):
+            _write_attrs(g.create_group(k), val)
+        elif isinstance(val, list):
+            g.attrs[k] = np.asarray(val, float)
+        else:
+            g.attrs[k] = val
+
+
 def run(ctx) -> None:
     hist = read_history(ctx.path("sim.h5"))
     road = read_road_attrs(ctx.path("road.h5"))
     res, fx_spec = compute(ctx.cfg, hist, road)
     with ctx.open_artefact() as f:
-        for k, val in res.items():
-            if isinstance(val, dict):
-                g = f.create_group(k)
-                for kk, vv in val.items():
-                    g.attrs[kk] = vv
-            elif isinstance(val, list):
-                f.attrs[k] = np.asarray(val, float)
-            else:
-                f.attrs[k] = val
+        _write_attrs(f, res)
         xr = hist["x_m"] - hist["x_m"][0]
         f["rr/x_m"] = xr
-        f["rr/energy_abs_fx_j"] = metrics.energy_abs_fx(xr, hist["spindle_fx_n"])
-        f["rr/work_signed_fx_j"] = metrics.work_signed_fx(xr, hist["spindle_fx_n"])
+        if "rr_abs_work_j" in hist:
+            f["rr/energy_abs_fx_j"] = hist["rr_abs_work_j"] - hist["rr_abs_work_j"][0]
+            f["rr/work_signed_fx_j"] = hist["rr_signed_work_j"] - hist["rr_signed_work_j"][0]
+        else:
+            f["rr/energy_abs_fx_j"] = metrics.energy_abs_fx(xr, hist["spindle_fx_n"])
+            f["rr/work_signed_fx_j"] = metrics.work_signed_fx(xr, hist["spindle_fx_n"])
         if fx_spec:
             f["fx_psd/f_hz"] = fx_spec["psd_f_hz"]
             f["fx_psd/psd_n2_per_hz"] = fx_spec["psd"]

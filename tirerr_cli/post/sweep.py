@@ -21,19 +21,20 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import yaml
 from pydantic import Field, ValidationError
 
 from ..artefacts import write_text
 from ..config import ConfigError, load_config
 from ..schema_base import Strict
+from .ensemble import write_ensemble_csv
 
 log = logging.getLogger("tirerr")
 
 RESULT_KEYS = ("rr_effective_n", "crr_effective", "rr_signed_mean_n", "flat_length_m", "transition_length_m")
 # read into each row for the sweep report only: summary.csv keeps the contract's columns
-EXTRA_KEYS = ("crr_signed", "fx_std_n", "fx_gaussian_abs_mean_n", "fx_peak_frequency_hz")
+EXTRA_KEYS = ("crr_signed", "crr_tyre_loss", "fz_n", "fz_static_n", "fx_std_n", "fx_gaussian_abs_mean_n",
+              "fx_peak_frequency_hz", "loss_per_m_j")
 
 
 class SweepCfg(Strict):
@@ -154,25 +155,9 @@ def write_summary(root: Path, keys: list[str], rows: list[dict]) -> Path:
     for r in rows:
         lines.append(",".join("" if r.get(c) is None else str(r.get(c)) for c in cols))
     path = write_text(root / "summary.csv", "\n".join(lines) + "\n")
-    # mean and 95 % interval over seeds (Student t), per remaining grid condition
-    group_keys = [k for k in keys if k != "road.seed"]
-    groups: dict[tuple, list[dict]] = {}
-    for r in rows:
-        if r["status"] == "ok":
-            groups.setdefault(tuple(r[k] for k in group_keys), []).append(r)
-    from scipy import stats
-
-    agg = [",".join(group_keys + ["n_seeds"] + [f"{m}_{s}" for m in RESULT_KEYS for s in ("mean", "ci95")])]
-    for g, rs in groups.items():
-        vals = []
-        for m in RESULT_KEYS:
-            a = np.array([r[m] for r in rs if r[m] is not None], float)
-            a = a[np.isfinite(a)]
-            mean = float(a.mean()) if a.size else float("nan")
-            ci = float(stats.t.ppf(0.975, a.size - 1) * a.std(ddof=1) / np.sqrt(a.size)) if a.size > 1 else float("nan")
-            vals += [f"{mean:.6g}", f"{ci:.6g}"]
-        agg.append(",".join([str(v) for v in g] + [str(len(rs))] + vals))
-    write_text(root / "summary_by_condition.csv", "\n".join(agg) + "\n")
+    # mean, standard deviation and Student-t 95 % interval over seeds, per remaining grid
+    # condition (PHYSICS §5.3; CONTRACT ensemble.csv)
+    write_ensemble_csv(root, keys, rows)
     return path
 
 

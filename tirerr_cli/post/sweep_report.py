@@ -24,7 +24,10 @@ BOSCH_CAR = [
 
 
 def _series(rows, keys, metric):
-    """{condition(without speed, seed): (speeds, mean, min, max)} over seeds."""
+    """{condition(without speed, seed): (speeds, mean, lo, hi)} over seeds: the Student-t 95 %
+    interval of the mean where a speed has two seeds or more, else the value itself."""
+    from .ensemble import t_interval
+
     speed_key = "vehicle.speed_kmh"
     cond_keys = [k for k in keys if k not in (speed_key, "road.seed")]
     out: dict[tuple, dict[float, list[float]]] = {}
@@ -37,8 +40,87 @@ def _series(rows, keys, metric):
     for c, d in out.items():
         sp = np.array(sorted(d))
         vals = [np.array(d[s]) for s in sp]
-        res[c] = (sp, np.array([v.mean() for v in vals]), np.array([v.min() for v in vals]), np.array([v.max() for v in vals]))
+        ti = [t_interval(v) for v in vals]
+        mean = np.array([t["mean"] for t in ti])
+        lo = np.array([t["ci95_low"] if t["n"] > 1 else t["mean"] for t in ti])
+        hi = np.array([t["ci95_high"] if t["n"] > 1 else t["mean"] for t in ti])
+        res[c] = (sp, mean, lo, hi)
     return cond_keys, res
+
+
+def _loss_stack(rows, keys, rep: Path) -> list[tuple[str, str]]:
+    """Where the energy goes, per sweep point: the tyre's losses by source, the suspension damper
+    and the change of stored energy, per metre over Fz (stacked bars; PHYSICS §5.4)."""
+    import matplotlib.pyplot as plt
+
+    from ..report.html import save_figure
+    from .report import loss_components
+
+    ok = [r for r in rows if r.get("status") == "ok" and isinstance(r.get("loss_per_m_j"), dict)
+          and r.get("fz_n")]
+    if not ok:
+        return []
+    labels = [", ".join(str(r.get(k)) for k in keys) for r in ok]
+    parts = [loss_components(r["loss_per_m_j"]) for r in ok]
+    names = list(dict.fromkeys(n for p in parts for n in p))
+    fig, ax = plt.subplots(figsize=(max(6, 0.5 * len(ok) + 3), 4.5))
+    pos = np.zeros(len(ok))
+    neg = np.zeros(len(ok))
+    for n in names:
+        vals = np.array([p.get(n, 0.0) / r["fz_n"] for p, r in zip(parts, ok)])
+        base = np.where(vals >= 0, pos, neg)
+        ax.bar(range(len(ok)), vals, bottom=base, label=n)
+        pos += np.where(vals >= 0, vals, 0)
+        neg += np.where(vals < 0, vals, 0)
+    ax.plot(range(len(ok)), [r.get("crr_signed") for r in ok], "k_", ms=20, mew=2, label="CRR signed (rig work)")
+    ax.set_xticks(range(len(ok)), labels, rotation=60, ha="right", fontsize=7)
+    ax.set_ylabel("energy per metre / Fz")
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(alpha=0.3, axis="y")
+    return [(save_figure(fig, rep / "sweep_loss_split.png"),
+             "Where the rig's work goes, per point: the tyre's own losses by source (their sum over "
+             "Fz is crr_tyre_loss), the suspension damper (a vehicle loss) and the change of stored "
+             "energy (PHYSICS §5.4)")]
+
+
+def _ensemble_section(rows, keys) -> str:
+    """The ensemble table and, per surface, whether CRR rises or falls with speed at 95 %."""
+    from ..report.html import table
+    from .ensemble import ENSEMBLE_METRICS, ensemble_rows, speed_trend
+
+    gkeys, ens = ensemble_rows(rows, keys)
+    if not ens:
+        return ""
+
+    def ci(e, m):
+        lo, hi = e[f"{m}_ci95_low"], e[f"{m}_ci95_high"]
+        if not np.isfinite(lo):
+            return f"{e[f'{m}_mean']:.4g} (one seed: no interval)"
+        return f"{e[f'{m}_mean']:.4g} [{lo:.4g}, {hi:.4g}]"
+
+    cols = gkeys + ["n_seeds"] + [f"{m} mean [95 % CI]" for m in ENSEMBLE_METRICS]
+    body = ("<h2>Ensemble over road seeds</h2><p>Mean over the seeds of each condition with the "
+            "Student-t 95 % interval of the mean, mean ± t(0.975, n-1) s/√n (PHYSICS §5.3; "
+            "ensemble.csv). One road seed is one realisation; a condition with one seed has no "
+            "interval.</p>")
+    body += table(cols, [[e[k] for k in gkeys] + [e["n_seeds"]] + [ci(e, m) for m in ENSEMBLE_METRICS]
+                         for e in ens])
+    if "vehicle.speed_kmh" in keys:
+        items = []
+        for m, name in (("crr_effective", "CRR by the paper's |Fx| metric"),
+                        ("crr_signed", "CRR from the signed mean Fx")):
+            for c, res in speed_trend(rows, keys, m).items():
+                cond = ", ".join(str(v) for v in c) or "all points"
+                sl = res["slope"]
+                slope = ("" if sl["n"] < 2 else
+                         f" (slope {sl['mean'] * 1e3:.3g}e-3 per km/h, 95 % CI [{sl['ci95_low'] * 1e3:.3g}, "
+                         f"{sl['ci95_high'] * 1e3:.3g}]e-3, {sl['n']} seeds)")
+                items.append(f"<li>{html.escape(cond)}: {html.escape(name)} {html.escape(res['verdict'])}"
+                             f"{html.escape(slope)}</li>")
+        body += ("<h3>Trend with speed</h3><p>Each seed's road is the same at every speed, so the "
+                 "seeds are paired: the slope of CRR against speed is fitted per seed and its 95 % "
+                 "interval taken over the seeds.</p><ul>" + "".join(items) + "</ul>")
+    return body
 
 
 def _history_overlay(rows, keys, rep: Path) -> list[tuple[str, str]]:
@@ -105,10 +187,15 @@ def build_sweep_report(root: Path, keys: list[str], rows: list[dict]) -> Path:
         ax.set_ylabel(ylabel)
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
-        figs.append((save_figure(fig, rep / fname), cap + "; bars: spread over seeds."))
+        figs.append((save_figure(fig, rep / fname), cap + "; bars: Student-t 95 % interval of the "
+                     "mean over road seeds (none where a point has one seed)."))
+    figs += _loss_stack(rows, keys, rep)
     figs += _history_overlay(rows, keys, rep)
-    cols = keys + ["rr_effective_n", "crr_effective", "rr_signed_mean_n", "crr_signed", "flat_length_m", "wall_s", "status"]
-    body = table(cols, [[r.get(c, "") if r.get(c) is not None else "" for c in cols] for r in rows])
+    cols = keys + ["rr_effective_n", "crr_effective", "rr_signed_mean_n", "crr_signed", "crr_tyre_loss",
+                   "fz_n", "flat_length_m", "wall_s", "status"]
+    body = _ensemble_section(rows, keys)
+    body += "<h2>Points</h2>" + table(cols, [[r.get(c, "") if r.get(c) is not None else "" for c in cols]
+                                            for r in rows])
     # what the paper's |Fx| metric measures, point by point (postprocess: fluctuation of Fx)
     fcols = keys + ["rr_effective_n", "fx_gaussian_abs_mean_n", "fx_std_n", "fx_peak_frequency_hz"]
     frows = [[r.get(c) if r.get(c) is not None else "" for c in fcols] for r in rows

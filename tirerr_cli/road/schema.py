@@ -11,14 +11,13 @@ Road sections (P Fig. 11), measured along x from the start of the road (x = 0):
 
 Automatic lengths (until the simulate stage measures them, PHYSICS §5):
 
-* ``flat_length_m: auto`` = v · 2 T_n, with T_n = 2π √(m / k) the period of the quarter car's
-  body mode (m = ``vehicle.chassis_mass_kg``, k = ``vehicle.suspension.stiffness_n_per_m``).
-  The paper takes the chassis as settled at its point D, the 4th crossing of the equilibrium
-  axis (P Fig. 12); released from rest that comes after 7/4 of a damped period, and with the
-  default suspension (ζ ≈ 0.25) the envelope has decayed below 5 % of the preload after
-  ≈ 1.9 T_n. Four half periods (2 T_n) cover both, and the length grows linearly with speed,
-  as the paper's does (P Fig. 13). The tyre's own vertical stiffness (in series with k, so
-  the real mode is a little slower) is not known before the mesh exists; it adds a few %.
+* ``flat_length_m: auto`` = v · ``flat_time_s``. The simulate stage starts the chassis at
+  its static equilibrium under the wheel load, so the flat length is not needed for the
+  chassis to settle (the paper's point D, P Fig. 12) but for the start of rolling to ring
+  down: the wheel's rotational mode in contact (22-25 Hz measured, PHYSICS §6: 25-40 Hz,
+  ζ ≈ 0.05) falls to 5 % of its start amplitude after 3 / (2π ζ f0) = 0.38 s at f0 = 25 Hz,
+  ζ = 0.05, the default ``flat_time_s``. The length grows linearly with speed, as the paper's
+  does (P Fig. 13): 3.2 m at 30 km/h, 9.5 m at 90 km/h.
 * ``transition_length_m: auto`` = ``transition_revolutions`` · π · D (default 2): the
   roughness fades in over the first half; every tread point then rolls once through the
   contact on the full-amplitude road before the calculation starts, so the viscoelastic
@@ -94,6 +93,8 @@ class RoadCfg(Strict):
     cleat: CleatCfg = CleatCfg()
     file: str | None = Field(None, validate_default=True)
     flat_length_m: Literal["auto"] | float = "auto"
+    # 3 / (2π ζ f0) with f0 = 25 Hz, ζ = 0.05: the start's ring-down (PHYSICS §5.3)
+    flat_time_s: float = Field(0.382, gt=0, le=100)
     transition_length_m: Literal["auto"] | float = "auto"
     transition_revolutions: float = Field(2.0, gt=0, le=100)
     fade_in_fraction: float = Field(0.5, gt=0, le=1)

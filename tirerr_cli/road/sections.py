@@ -25,9 +25,14 @@ def quarter_car_period_s(mass_kg: float, stiffness_n_per_m: float) -> float:
     return 2.0 * math.pi * math.sqrt(mass_kg / stiffness_n_per_m)
 
 
-def auto_flat_length_m(speed_m_s: float, mass_kg: float, stiffness_n_per_m: float) -> float:
-    """v · 2 T_n: four half periods of the chassis mode (see the schema docstring)."""
-    return speed_m_s * 2.0 * quarter_car_period_s(mass_kg, stiffness_n_per_m)
+def ring_down_time_s(frequency_hz: float, damping_ratio: float) -> float:
+    """3 / (2π ζ f0): a mode's free oscillation falls to e^-3 = 5 % (PHYSICS §5.3)."""
+    return 3.0 / (2.0 * math.pi * damping_ratio * frequency_hz)
+
+
+def auto_flat_length_m(speed_m_s: float, flat_time_s: float) -> float:
+    """v · t_flat: the flat length grows linearly with speed (P Fig. 13; schema docstring)."""
+    return speed_m_s * flat_time_s
 
 
 @dataclass(frozen=True)
@@ -67,9 +72,7 @@ def road_sections(cfg) -> Sections:
     road, veh = cfg.road, cfg.vehicle
     circ = math.pi * outer_diameter_m(cfg.tyre.size)
     if road.flat_length_m == "auto":
-        flat = auto_flat_length_m(
-            veh.speed_kmh / 3.6, veh.chassis_mass_kg, veh.suspension.stiffness_n_per_m
-        )
+        flat = auto_flat_length_m(veh.speed_kmh / 3.6, road.flat_time_s)
     else:
         flat = float(road.flat_length_m)
     trans = (

@@ -27,8 +27,6 @@ log = logging.getLogger("tirerr")
 CONFIG_SECTIONS = (
     "road",
     "vehicle.speed_kmh",
-    "vehicle.chassis_mass_kg",
-    "vehicle.suspension.stiffness_n_per_m",
     "tyre.size",
 )
 
@@ -132,7 +130,7 @@ def write_road(f, cfg, r: Road) -> None:
     a["outer_diameter_m"] = outer_diameter_m(cfg.tyre.size)
     a["circumference_m"] = sec.circumference_m
     a["flat_length_rule"] = (
-        "auto: v * 2 T_n, T_n = 2 pi sqrt(m/k)" if road.flat_length_m == "auto" else "config"
+        f"auto: v * flat_time_s ({road.flat_time_s:g} s, the rolling start's ring-down)" if road.flat_length_m == "auto" else "config"
     )
     a["transition_length_rule"] = (
         f"auto: {road.transition_revolutions:g} revolutions"

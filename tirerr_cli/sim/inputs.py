@@ -109,7 +109,10 @@ def load_mesh(path: Path) -> TyreMesh:
             tread_nodes=f["sets/tread_nodes"][()].astype(np.int64),
             outer_diameter_m=float(f.attrs["outer_diameter_m"]),
             mass_kg=float(f.attrs["mass_kg"]),
-            attrs=dict(f.attrs),
+            # the mesh stage's per-component densities (the bead bundle's steel-filled one) are a
+            # dataset; the tyre model reads them with the attributes
+            attrs={**dict(f.attrs), **({"component_density_kg_m3": f["component_density_kg_m3"][()]}
+                                       if "component_density_kg_m3" in f else {})},
         )
 
 

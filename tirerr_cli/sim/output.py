@@ -8,6 +8,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from ..solver.integrator import AM_NAMES
+
 # contract energy name -> solver channel
 ENERGY_MAP = {
     "kinetic_j": "kinetic_j",
@@ -51,6 +53,9 @@ def contract_history(raw: dict[str, np.ndarray], meta: dict) -> dict[str, np.nda
         "contact_force_n": raw["contact_fz"],
         "contact_fx_n": raw["contact_fx"],
         "contact_nodes": raw["contact_n_active"],
+        # running integrals over every solver step (PHYSICS §5.2)
+        "rr_abs_work_j": raw["rr_abs_work_j"],
+        "rr_signed_work_j": raw["rr_signed_work_j"],
     }
 
 
@@ -66,6 +71,13 @@ def _write(f: h5py.File, sr, failed: str | None) -> None:
         for k, ch in ENERGY_MAP.items():
             if ch in raw:
                 ge.create_dataset(k, data=raw[ch])
+        # the element dissipations by tyre component (one material per component)
+        gc = ge.create_group("by_component")
+        for mi, comp in enumerate(getattr(sr.fac, "material_components", [])):
+            for name in AM_NAMES:
+                ch = f"mat{mi}_{name}"
+                if ch in raw:
+                    gc.require_group(comp).create_dataset(name, data=raw[ch])
     pre = _cat(sr.pre_hist)
     if pre:
         gp = f.create_group("preload_history")
@@ -81,7 +93,9 @@ def _write(f: h5py.File, sr, failed: str | None) -> None:
     f.attrs["wall_s"] = float(meta.get("wall_s", 0.0))
     f.attrs["meta_json"] = json.dumps(meta, default=float)
     checks = f.create_group("checks")
-    for k in ("unloaded_radius_m", "loaded_radius_m", "static_deflection_m", "static_contact_force_n",
+    for k in ("wheel_load_n", "chassis_mass_kg", "chassis_extra_force_n", "chassis_weight_n",
+              "unsprung_mass_kg", "tyre_mass_kg", "static_road_load_n", "static_load_error_fraction",
+              "unloaded_radius_m", "loaded_radius_m", "static_deflection_m", "static_contact_force_n",
               "vertical_stiffness_n_per_m", "footprint_length_m", "footprint_node_spacing_m",
               "initial_rolling_radius_m",
               "rolling_start_energy_j", "dt_estimate_s", "inflated_outer_diameter_m"):

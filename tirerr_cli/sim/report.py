@@ -15,12 +15,23 @@ BANDS = {
 }
 
 
-def check_rows(c: dict, attrs: dict) -> list[list]:
+STATIONARITY_LIMIT = 0.05  # relative drift of the per-revolution Fx mean and std (PHYSICS §5.3)
+
+
+def check_rows(c: dict, attrs: dict, res: dict | None = None) -> list[list]:
+    """The check table: sim.h5's checks, and the load and stationarity of results.json (`res`)."""
     def band(name, val):
         lo, hi = BANDS[name]
         return "in band" if lo <= val <= hi else f"outside {lo:g}-{hi:g}"
 
     rows = []
+    if "static_road_load_n" in c and "wheel_load_n" in c:
+        err = c["static_road_load_n"] / c["wheel_load_n"] - 1.0
+        rows.append(["0. static road load (N), end of the load step",
+                     f"{c['static_road_load_n']:.1f} (wheel load {c['wheel_load_n']:.0f}; chassis "
+                     f"{c.get('chassis_mass_kg', float('nan')):.1f} kg, rim + tyre "
+                     f"{c.get('unsprung_mass_kg', float('nan')):.2f} kg)",
+                     "within 1 %" if abs(err) <= 0.01 else f"off by {100 * err:+.1f} %"])
     if "vertical_stiffness_n_per_m" in c:
         ks = c["vertical_stiffness_n_per_m"] / 1e3
         rows.append(["1. vertical stiffness (N/mm)", f"{ks:.1f}", band("vertical_stiffness_n_per_mm", ks)])
@@ -47,6 +58,15 @@ def check_rows(c: dict, attrs: dict) -> list[list]:
         rows.append(["3. |ETOTAL - ETOTAL(0)| / largest energy", f"{100 * f:.3f} %", "<= 1 %" if f <= 0.01 else "> 1 %"])
         a = c["artificial_to_internal"]
         rows.append(["3. artificial / internal energy", f"{100 * a:.2f} %", "<= 5 %" if a <= 0.05 else "> 5 %"])
+    st = (res or {}).get("stationarity") or {}
+    if st:
+        for key, name in (("fx_mean_drift", "mean"), ("fx_std_drift", "standard deviation")):
+            d = st[key]
+            per = st["fx_mean_per_revolution_n" if key == "fx_mean_drift" else "fx_std_per_revolution_n"]
+            ok = abs(d) <= STATIONARITY_LIMIT
+            rows.append([f"4. stationarity: drift of the per-revolution Fx {name}",
+                         f"{100 * d:+.1f} % ({', '.join(f'{v:.1f}' for v in per)} N)",
+                         "<= 5 %" if ok else "> 5 % (not stationary)"])
     am = float(attrs.get("added_mass_fraction", 0.0))
     rows.append(["3. added mass from scaling", f"{100 * am:.2f} %", "<= 2 %" if am <= 0.02 else "> 2 % (coarse model)"])
     return rows
@@ -62,11 +82,14 @@ def section(cfg, run_dir: Path, fig_dir: Path):
 
     with h5py.File(p, "r") as f:
         h = {k: f["history"][k][()] for k in f["history"] if isinstance(f["history"][k], h5py.Dataset)}
-        e = {k: f["history/energy"][k][()] for k in f["history/energy"]}
+        ge = f["history/energy"]
+        e = {k: ge[k][()] for k in ge if isinstance(ge[k], h5py.Dataset)}
         c = dict(f["checks"].attrs)
         attrs = dict(f.attrs)
     meta = json.loads(attrs.get("meta_json", "{}"))
-    body = table(["check", "value", "verdict"], check_rows(c, attrs))
+    rp = Path(run_dir) / "results.json"
+    res = json.loads(rp.read_text()) if rp.is_file() else None
+    body = table(["check", "value", "verdict"], check_rows(c, attrs, res))
     body += table(
         ["run", "value"],
         [["time step (s)", f"{attrs['dt_s']:.3g}"], ["steps", str(attrs.get("n_steps", ""))],

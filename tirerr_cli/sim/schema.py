@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from pydantic import Field
+from typing import Literal
+
+from pydantic import Field, model_validator
 
 from ..schema_base import Strict
 
@@ -13,12 +15,43 @@ class SuspensionCfg(Strict):
 
 
 class VehicleCfg(Strict):
+    """The quarter car (P Fig. 10) and the load the road carries (PHYSICS §5.1).
+
+    ``wheel_load_n`` is the static road load: chassis weight plus the weight of the rim and
+    the tyre. ``chassis_mass_kg: auto`` takes the chassis mass that gives it,
+    m_c = W / g - m_rim - m_tyre (m_tyre from the mesh). A chassis mass set by hand is the
+    sprung mass of the dynamics; the rest of the load, W - (m_c + m_rim + m_tyre) g, rests on
+    the chassis as a constant force (more of the vehicle on this corner), so the road still
+    carries W; a chassis that alone weighs more than W is refused.
+    """
+
     speed_kmh: float = Field(30.0, gt=0, le=300)
-    chassis_mass_kg: float = Field(306.0, gt=0, le=20000)
+    wheel_load_n: float = Field(3000.0, gt=0, le=1e6)
+    chassis_mass_kg: Literal["auto"] | float = "auto"
     gravity_m_s2: float = Field(9.8, gt=0, le=100)
     suspension: SuspensionCfg = SuspensionCfg()
     rim_mass_kg: float = Field(12.0, gt=0, le=1000)
     rim_inertia_kg_m2: float = Field(0.6, gt=0, le=1000)
+
+    @model_validator(mode="after")
+    def _load_is_possible(self) -> VehicleCfg:
+        g = self.gravity_m_s2
+        if self.chassis_mass_kg != "auto":
+            if not 0 < self.chassis_mass_kg <= 20000:
+                raise ValueError(f"chassis_mass_kg must be 'auto' or a mass > 0 and <= 20000 kg "
+                                 f"(got {self.chassis_mass_kg!r})")
+            own = (self.chassis_mass_kg + self.rim_mass_kg) * g
+            if own > self.wheel_load_n:
+                raise ValueError(
+                    f"wheel_load_n = {self.wheel_load_n:g} N is less than the weight of the chassis "
+                    f"and rim alone ({own:.0f} N = (chassis_mass_kg {self.chassis_mass_kg:g} + "
+                    f"rim_mass_kg {self.rim_mass_kg:g}) x {g:g}): that chassis cannot give this load; "
+                    "raise wheel_load_n or set chassis_mass_kg: auto")
+        elif self.rim_mass_kg * g >= self.wheel_load_n:
+            raise ValueError(
+                f"wheel_load_n = {self.wheel_load_n:g} N is not more than the rim's weight "
+                f"({self.rim_mass_kg * g:.0f} N): no chassis mass can give it; raise wheel_load_n")
+        return self
 
 
 class ContactCfg(Strict):

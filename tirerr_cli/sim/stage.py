@@ -19,7 +19,7 @@ from ..artefacts import atomic_path
 from ..config import ConfigError
 from ..solver import SolverBlowUp
 from ..solver.integrator import A_WR, SC_EREF, SC_EREFSET
-from . import checkpoint
+from . import checkpoint, start
 from .frames import FrameStore
 from .inputs import load_materials, load_mesh, load_road
 from .progress import RunProgress
@@ -196,7 +196,6 @@ class SimulationRun:
 
     def _phase_load(self, state):
         sim = self.cfg.simulation
-        v = self.cfg.vehicle
         m = self._model(PhaseSpec("load", self.fac.qs_alpha_per_s, "loaded", True))
         if self.meta.get("load_start", True):
             self.meta["load_start_energy_j"] = self._transfer(m, state, self.meta["total_end_inflate_j"])
@@ -205,7 +204,9 @@ class SimulationRun:
             m.set_state(state)
         t_end = m.time + max(sim.settle_time_s, 1e-3)
         self.meta.setdefault("load_end_step", m.step_count + int(np.ceil((t_end - m.time) / m.dt)))
-        log.info("static load %.0f N onto the road", v.chassis_mass_kg * v.gravity_m_s2)
+        ld = self.fac.load()
+        log.info("static load %.0f N onto the road (chassis %.1f kg + %.0f N, rim and tyre %.2f kg)",
+                 ld["wheel_load_n"], ld["chassis_mass_kg"], ld["chassis_extra_force_n"], ld["unsprung_mass_kg"])
         self._advance(m, self.pre_hist, "load")
         st = m.get_state()
         datum = self.meta["road_datum_z_m"]
@@ -216,6 +217,11 @@ class SimulationRun:
         e = m.energies()
         fz_hist = np.concatenate(self.pre_hist.get("contact_fz", [np.zeros(0)]))
         fz_contact = float(fz_hist[-1]) if fz_hist.size else float("nan")
+        # the static road load: mean over the last tenth of the load step (the rim's residual
+        # oscillation about equilibrium averages out)
+        t_hist = np.concatenate(self.pre_hist.get("time_s", [np.zeros(0)]))
+        last = t_hist >= m.time - 0.1 * max(sim.settle_time_s, 1e-3)
+        fz_static = float(np.mean(fz_hist[last])) if last.any() else fz_contact
         x = m.positions
         tn = self.fac.tread_nodes
         road_z = self.fac.road_polyline(datum).height(x[tn, 0])
@@ -224,15 +230,32 @@ class SimulationRun:
         # the extent of the touching nodes is a lower bound: each edge of the true patch lies
         # somewhere before the next (free) node, so the patch is fp .. fp + 2 s long
         spacing = 2.0 * np.pi * R_l / self.cfg.tyre.mesh.circumferential_elements
+        self.meta.update({k: float(val) for k, val in ld.items()})
         self.meta.update(
             loaded_radius_m=R_l, static_deflection_m=delta, static_contact_force_n=fz_contact,
+            static_road_load_n=fz_static,
+            static_load_error_fraction=(fz_static - ld["wheel_load_n"]) / ld["wheel_load_n"],
             vertical_stiffness_n_per_m=fz_contact / delta if delta > 0 else float("nan"),
             footprint_length_m=fp, footprint_node_spacing_m=float(spacing), total_end_load_j=float(e["total_j"]),
         )
-        # rolling start: rigid rotation about the axle at v / R. R is only a starting guess
-        # (free rolling finds its own radius within a few revolutions): loaded radius + δ/3.
-        self.fac.rolling_radius_m = R_l + delta / 3.0
-        self.meta["initial_rolling_radius_m"] = self.fac.rolling_radius_m
+        # rolling start (sim/start.py): the steady-rolling velocity field of the loaded shape and
+        # the free-rolling radius of its footprint; a rigid spin at the loaded radius + δ/3
+        # where the mesh is not a revolved one
+        self._tangent = None
+        R_e = float("nan")
+        n_sec = int(self.mesh.attrs.get("circumferential_elements", 0))
+        n_2d = int(self.mesh.attrs.get("section_nodes", 0))
+        if n_sec > 0 and n_2d > 0 and n_sec * n_2d == x.shape[0]:
+            self._tangent = start.sector_tangent(x, n_sec, n_2d)
+            R_e = start.free_rolling_radius(x, self._tangent, tn, road_z, float(st["rb_xc"][0, 0]))
+        if not np.isfinite(R_e) or not (0.5 * R_l < R_e < 1.5 * R_u):
+            log.warning("rolling start: no revolved mesh or no footprint; a rigid spin at the loaded "
+                        "radius + deflection/3 instead of the steady-rolling field")
+            self._tangent = None
+            R_e = R_l + delta / 3.0
+        self.meta["rolling_start"] = "steady_rolling" if self._tangent is not None else "rigid_spin"
+        self.fac.rolling_radius_m = R_e
+        self.meta["initial_rolling_radius_m"] = R_e
         self.meta["phase"] = "roll"
         self.meta["roll_start"] = True
         return st
@@ -244,7 +267,15 @@ class SimulationRun:
         w = v / self.meta["initial_rolling_radius_m"]
         c = st["rb_xc"][0].copy()
         omega = np.array([0.0, w, 0.0])
-        st["v"] = st["v"] + np.array([v, 0.0, 0.0]) + np.cross(omega, st["x"] - c)
+        tangent = getattr(self, "_tangent", None)
+        if tangent is None and self.meta.get("rolling_start") == "steady_rolling":
+            # resumed between the load step and the start: the loaded shape is in the state
+            tangent = start.sector_tangent(st["x"], int(self.mesh.attrs["circumferential_elements"]),
+                                           int(self.mesh.attrs["section_nodes"]))
+        if tangent is not None:
+            st["v"] = start.steady_rolling_velocity(st["x"], st["v"], c, v, w, tangent, self.fac.rim_nodes)
+        else:
+            st["v"] = st["v"] + np.array([v, 0.0, 0.0]) + np.cross(omega, st["x"] - c)
         st["rb_vc"][0] = st["rb_vc"][0] + np.array([v, 0.0, 0.0])
         st["rb_w"][0] = st["rb_w"][0] + omega
         st["rb_vref"][0] = st["rb_vref"][0] + np.array([v, 0.0, 0.0])

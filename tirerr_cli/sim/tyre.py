@@ -3,10 +3,12 @@
 Three phases share one mesh and one solver state (transferred with get_state/set_state):
   1. inflate: rim held, follower pressure ramped on the inner surface, mass damping high so
      the tyre comes to rest (a quasi-static step, as ABAQUS users do with a *STATIC step);
-  2. load: rim free vertically under the quarter car (spring preloaded with m g, so the
-     chassis starts at its own equilibrium), tyre pressed onto the flat road, damped;
-  3. roll: every node given the rigid motion of translation at v plus spin v/R, the rim's
-     x velocity held at v (its reaction is the spindle Fx), spin free (no torque), z free.
+  2. load: rim free vertically, the chassis held and the suspension a dead load
+     W - (m_rim + m_tyre) g on the rim, so the road carries the configured wheel load W
+     whatever the tyre's stiffness (PHYSICS §5.1); tyre pressed onto the flat road, damped;
+  3. roll: every node given the velocity of steady rolling at v (sim/start.py), the rim's
+     x velocity held at v (its reaction is the spindle Fx), spin free (no torque), z free;
+     the chassis released at its spring equilibrium (spring force = chassis weight).
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..config import ConfigError
 from ..solver import Amplitude, Material, Model, Road
 from .inputs import Materials, RoadProfile, TyreMesh
 
@@ -63,7 +66,7 @@ class TyreModelFactory:
     one phase loads into the next."""
 
     # Mid-band vertical stiffness of a passenger tyre (PHYSICS §6: 180-330 N/mm), used only
-    # to precompress the spring for the static load step; the stiffness is then measured.
+    # to size the rim damper of the static load step; the stiffness is then measured.
     K_TYRE_GUESS_N_PER_M = 250e3
     QC_HEIGHT_M = 0.5  # chassis reference point above the axle (any value: only gaps matter)
 
@@ -85,11 +88,55 @@ class TyreModelFactory:
         # mass damping for the quasi-static steps: ζ = α/2ω = 0.3 at 60 Hz (the first tyre modes
         # are 60-100 Hz); more would only slow the approach to equilibrium (overdamped creep)
         self.qs_alpha_per_s = 2.0 * 0.3 * 2 * np.pi * 60.0
+        self._load = None
+
+    # -- the load (PHYSICS §5.1) -----------------------------------------------------------
+    def unsprung_mass_kg(self) -> float:
+        """Rim plus tyre: the mass the model's gravity acts on below the suspension (the tyre's
+        nodal masses as the solver lumps them, cords included)."""
+        m = Model(self.mesh.nodes_m)
+        ids = self._materials(m, None)
+        m.add_hexes(self.mesh.hex, np.array([ids[c] for c in self.mesh.hex_component], np.int64))
+        self._add_membranes(m)
+        return m.total_mass() + self.cfg.vehicle.rim_mass_kg
+
+    def load(self) -> dict:
+        """Chassis mass and the constant force on the chassis that make the static road load
+        equal vehicle.wheel_load_n (see VehicleCfg)."""
+        if self._load is not None:
+            return self._load
+        v = self.cfg.vehicle
+        g, W = v.gravity_m_s2, v.wheel_load_n
+        m_u = self.unsprung_mass_kg()
+        if v.chassis_mass_kg == "auto":
+            m_c = W / g - m_u
+            extra = 0.0
+            if m_c <= 0.0:
+                raise ConfigError(
+                    f"vehicle.wheel_load_n = {W:g} N is not more than the weight of the rim and tyre "
+                    f"({m_u * g:.0f} N: {v.rim_mass_kg:g} + {m_u - v.rim_mass_kg:.2f} kg): no chassis "
+                    "mass can give it; raise vehicle.wheel_load_n")
+        else:
+            m_c = float(v.chassis_mass_kg)
+            extra = W - (m_c + m_u) * g
+            if extra < -1e-9 * W:
+                raise ConfigError(
+                    f"vehicle.wheel_load_n = {W:g} N is less than the weight of the chassis, rim and tyre "
+                    f"({(m_c + m_u) * g:.0f} N; tyre {m_u - v.rim_mass_kg:.2f} kg): that chassis cannot "
+                    "give this load; lower vehicle.chassis_mass_kg or set it to auto")
+            extra = max(extra, 0.0)
+        self._load = {
+            "wheel_load_n": W, "chassis_mass_kg": m_c, "unsprung_mass_kg": m_u,
+            "tyre_mass_kg": m_u - v.rim_mass_kg, "chassis_extra_force_n": extra,
+            "chassis_weight_n": m_c * g + extra,
+        }
+        return self._load
 
     # -- pieces ------------------------------------------------------------------------
     def _materials(self, model: Model, alpha_override):
         sim = self.cfg.simulation
         ids = {}
+        self.material_components = list(self.mesh.component_names)  # material id -> component
         dens = self.mesh.attrs.get("component_density_kg_m3")
         for ci, cname in enumerate(self.mesh.component_names):
             rname = rubber_for(cname, self.mats)
@@ -105,16 +152,13 @@ class TyreModelFactory:
             ))
         return ids
 
-    def build(self, phase: PhaseSpec, road_datum_z_m: float | None = None) -> Model:
-        cfg, mesh = self.cfg, self.mesh
-        model = Model(mesh.nodes_m)
-        ids = self._materials(model, phase.alpha_per_s)
-        mat_of_elem = np.array([ids[c] for c in mesh.hex_component], np.int64)
-        model.add_hexes(mesh.hex, mat_of_elem)
+    def _add_membranes(self, model: Model, warn: bool = False):
+        mesh = self.mesh
         for layer, quads in mesh.membranes.items():
             cp = self.mats.cords.get(layer)
             if cp is None:
-                log.warning("no reinforcement named %s in materials: its membranes are left out", layer)
+                if warn:
+                    log.warning("no reinforcement named %s in materials: its membranes are left out", layer)
                 continue
             model.add_membranes(
                 quads, E_c=cp.modulus_pa, A_c=cp.area_m2, s=cp.spacing_m,
@@ -122,6 +166,14 @@ class TyreModelFactory:
                 angle_deg=None if mesh.membrane_directions.get(layer) is not None else cp.angle_deg,
                 compression_factor=cp.compression_factor,
             )
+
+    def build(self, phase: PhaseSpec, road_datum_z_m: float | None = None) -> Model:
+        cfg, mesh = self.cfg, self.mesh
+        model = Model(mesh.nodes_m)
+        ids = self._materials(model, phase.alpha_per_s)
+        mat_of_elem = np.array([ids[c] for c in mesh.hex_component], np.int64)
+        model.add_hexes(mesh.hex, mat_of_elem)
+        self._add_membranes(model, warn=True)
         p_pa = cfg.tyre.inflation_kpa * 1e3
         model.add_pressure(self.faces, p_pa, Amplitude.smooth_ramp(cfg.simulation.inflation_time_s))
         g = cfg.vehicle.gravity_m_s2
@@ -138,23 +190,26 @@ class TyreModelFactory:
             self.rim_nodes, ref_point=(0.0, 0.0, 0.0), mass=cfg.vehicle.rim_mass_kg,
             inertia=np.diag([0.6 * I, I, 0.6 * I]), dofs=dofs,
         )
-        m_c = cfg.vehicle.chassis_mass_kg
+        ld = self.load()
+        m_c = ld["chassis_mass_kg"]
         k = cfg.vehicle.suspension.stiffness_n_per_m
-        preload = m_c * g
-        if phase.rim == "loaded":
-            # The chassis is held while the tyre takes the load (its 1-2 Hz mode would need
-            # seconds to settle); the spring is precompressed by the expected tyre deflection
-            # so that it carries m g once the rim has come down onto the road.
-            preload += k * (m_c + cfg.vehicle.rim_mass_kg) * g / self.K_TYRE_GUESS_N_PER_M
         c = cfg.vehicle.suspension.damping_ns_per_m
         if phase.rim == "loaded":
-            # with the chassis held, the damper acts on the rim's absolute velocity: make it
-            # near-critical for the rim on the tyre so the static step settles in a few periods
+            # The chassis is held while the tyre takes the load (its 1-2 Hz mode would need
+            # seconds to settle) and the suspension is a dead load equal to the chassis weight,
+            # so the road carries the wheel load at equilibrium whatever the tyre's stiffness.
+            # With the chassis held the damper acts on the rim's absolute velocity: make it
+            # near-critical for the rim on the tyre so the static step settles in a few periods.
             c = max(c, 2.0 * 0.5 * np.sqrt(self.K_TYRE_GUESS_N_PER_M * cfg.vehicle.rim_mass_kg))
-        model.add_quarter_car(
-            rb, mass=m_c, k=k, c=c, preload=preload,
-            height=self.QC_HEIGHT_M, fixed=(phase.rim != "rolling"),
-        )
+            model.add_quarter_car(rb, mass=m_c, k=0.0, c=c, dead_load=ld["chassis_weight_n"],
+                                  height=self.QC_HEIGHT_M, fixed=True,
+                                  extra_weight=ld["chassis_extra_force_n"])
+        else:
+            # spring compressed by the chassis weight at the starting gap: the chassis starts
+            # at its own equilibrium
+            model.add_quarter_car(rb, mass=m_c, k=k, c=c, preload=ld["chassis_weight_n"],
+                                  height=self.QC_HEIGHT_M, fixed=(phase.rim != "rolling"),
+                                  extra_weight=ld["chassis_extra_force_n"])
         datum = road_datum_z_m if road_datum_z_m is not None else -10.0 * self.R0_m
         model.set_road(self.road_polyline(datum), self.tread_nodes, mu=cfg.contact.friction,
                        penalty_scale=cfg.contact.penalty_scale, damping_ratio=cfg.contact.damping_ratio)

@@ -38,6 +38,10 @@ from .rigid import (
     RP_DA,
     RP_DA_L,
     RP_KE,
+    RP_RRA,
+    RP_RRA_L,
+    RP_RRS,
+    RP_RRS_L,
     RP_SD,
     RP_SD_L,
     RP_SE,
@@ -48,10 +52,10 @@ from .rigid import (
     rigid_update,
 )
 
-MODEL_FIELDS = ["conn", "Bj", "V0", "L0", "hB", "khg", "h_lo", "h_hi", "h_mat", "matp", "prony_g", "prony_tau", "mconn", "md", "mw", "mlayer", "lay_k", "lay_cf", "m_lo", "m_hi", "faces", "fp", "famp", "p_lo", "p_hi", "node_ptr", "node_slot", "n_lo", "n_hi", "m", "mphys", "am", "grav", "node_rb", "bc_code", "bc_val", "bc_amp", "bc_group", "load_node", "load_f", "load_amp", "akind", "apar", "aoff", "atab_t", "atab_a", "cnodes", "ckn", "ccn", "ckt", "c_lo", "c_hi", "road_z", "rb_ptr", "rb_nodes", "rb_d", "rb_mass", "rb_mown", "rb_I0", "rb_Iown", "rb_dref", "rb_code", "rb_val", "rb_amp", "qc_body", "qc_mass", "qc_k", "qc_c", "qc_L0", "qc_fixed", "fpar", "ipar", "probe", "probe_X"]
-STATE_FIELDS = ["x", "v", "H", "S0old", "ut", "fold", "gap", "rb_xc", "rb_vc", "rb_R", "rb_w", "rb_ang", "rb_vref", "rb_out", "qc_z", "qc_v", "qc_out", "scal", "acc", "en", "slots", "fn", "hp", "mp", "pp", "cp", "rp", "npart", "react", "minJ", "minJ_e", "bad_node", "ctot", "creact"]
+MODEL_FIELDS = ["conn", "Bj", "V0", "L0", "hB", "khg", "h_lo", "h_hi", "h_mat", "matp", "prony_g", "prony_tau", "mconn", "md", "mw", "mlayer", "lay_k", "lay_cf", "m_lo", "m_hi", "faces", "fp", "famp", "p_lo", "p_hi", "node_ptr", "node_slot", "n_lo", "n_hi", "m", "mphys", "am", "grav", "node_rb", "bc_code", "bc_val", "bc_amp", "bc_group", "load_node", "load_f", "load_amp", "akind", "apar", "aoff", "atab_t", "atab_a", "cnodes", "ckn", "ccn", "ckt", "c_lo", "c_hi", "road_z", "rb_ptr", "rb_nodes", "rb_d", "rb_mass", "rb_mown", "rb_I0", "rb_Iown", "rb_dref", "rb_code", "rb_val", "rb_amp", "qc_body", "qc_mass", "qc_k", "qc_c", "qc_L0", "qc_f0", "qc_w", "qc_fixed", "fpar", "ipar", "probe", "probe_X"]
+STATE_FIELDS = ["x", "v", "H", "S0old", "ut", "fold", "gap", "rb_xc", "rb_vc", "rb_R", "rb_w", "rb_ang", "rb_vref", "rb_out", "qc_z", "qc_v", "qc_out", "scal", "acc", "acc_mat", "en", "slots", "fn", "hp", "mp", "pp", "cp", "rp", "npart", "react", "minJ", "minJ_e", "bad_node", "ctot", "creact"]
 # the part of the state that is serialised (the rest is scratch recomputed every step)
-PERSISTENT = ["x", "v", "H", "S0old", "ut", "fold", "gap", "rb_xc", "rb_vc", "rb_R", "rb_w", "rb_ang", "rb_vref", "rb_out", "qc_z", "qc_v", "qc_out", "scal", "acc", "en", "ctot", "creact"]
+PERSISTENT = ["x", "v", "H", "S0old", "ut", "fold", "gap", "rb_xc", "rb_vc", "rb_R", "rb_w", "rb_ang", "rb_vref", "rb_out", "qc_z", "qc_v", "qc_out", "scal", "acc", "acc_mat", "en", "ctot", "creact"]
 
 ModelArrays = namedtuple("ModelArrays", MODEL_FIELDS)
 StateArrays = namedtuple("StateArrays", STATE_FIELDS)
@@ -63,13 +67,18 @@ IP_MSEARCH, IP_MSLOT0, IP_PSLOT0, IP_NGROUPS = range(4)
 SC_T, SC_STEP, SC_DTPREV, SC_DT, SC_EREF, SC_ESCALE, SC_EREFSET = range(7)
 N_SC = 8
 # acc (cumulative) slots
-(A_WPRONY, A_VD, A_DAMP, A_BULK, A_FD, A_CD, A_WC, A_WP, A_WG, A_WL, A_WR, A_SD, A_DA) = range(13)
-N_ACC = 13
+(A_WPRONY, A_VD, A_DAMP, A_BULK, A_FD, A_CD, A_WC, A_WP, A_WG, A_WL, A_WR, A_SD, A_DA, A_RRA,
+ A_RRS) = range(15)
+N_ACC = 15
+# acc_mat (per material, cumulative) columns: Prony, Rayleigh beta + bulk viscosity, bulk viscosity
+AM_VD, AM_DAMP, AM_BULK = range(3)
+N_AM = 3
+AM_NAMES = ("viscous_j", "damping_j", "bulk_viscosity_j")
 # en (reported energies) slots; names in ENERGY_NAMES
-ENERGY_NAMES = ["kinetic_j", "internal_j", "viscous_j", "damping_j", "friction_j", "artificial_j", "contact_j", "contact_damping_j", "susp_spring_j", "susp_damper_j", "external_work_j", "total_j", "balance_error_j", "w_pressure_j", "w_gravity_j", "w_loads_j", "w_reaction_j", "bulk_viscosity_j", "w_contact_j", "elastic_j"]
+ENERGY_NAMES = ["kinetic_j", "internal_j", "viscous_j", "damping_j", "friction_j", "artificial_j", "contact_j", "contact_damping_j", "susp_spring_j", "susp_damper_j", "external_work_j", "total_j", "balance_error_j", "w_pressure_j", "w_gravity_j", "w_loads_j", "w_reaction_j", "bulk_viscosity_j", "w_contact_j", "elastic_j", "rr_abs_work_j", "rr_signed_work_j"]
 (E_KE, E_IE, E_VD, E_DD, E_FD, E_AE, E_CE, E_CD, E_SE, E_SD, E_WK, E_TOT, E_ERR, E_WP, E_WG,
- E_WL, E_WR, E_BV, E_WC, E_EL) = range(20)
-N_EN = 20
+ E_WL, E_WR, E_BV, E_WC, E_EL, E_RRA, E_RRS) = range(22)
+N_EN = 22
 
 STATUS_OK, STATUS_NAN, STATUS_ENERGY, STATUS_INVERTED = 0, 1, 2, 3
 
@@ -80,7 +89,8 @@ def rim_update(M, S, t, dt, dtp):
     rigid_update(S.x, S.v, S.fn, M.m, M.mphys, M.am, M.grav, M.rb_ptr, M.rb_nodes, M.rb_d,
                  M.rb_mass, M.rb_mown, M.rb_I0, M.rb_Iown, M.rb_dref, M.rb_code, M.rb_val,
                  M.rb_amp, S.rb_xc, S.rb_vc, S.rb_R, S.rb_w, S.rb_ang, S.rb_vref, S.rb_out,
-                 M.qc_body, M.qc_mass, M.qc_k, M.qc_c, M.qc_L0, M.qc_fixed, S.qc_z, S.qc_v,
+                 M.qc_body, M.qc_mass, M.qc_k, M.qc_c, M.qc_L0, M.qc_f0, M.qc_w, M.qc_fixed,
+                 S.qc_z, S.qc_v,
                  S.qc_out, M.akind, M.apar, M.aoff, M.atab_t, M.atab_a, t, dt, dtp, S.rp)
 
 
@@ -123,12 +133,18 @@ def step(M, S):
     jmin = 1e300
     jmin_e = -1
     acc = S.acc
+    am = S.acc_mat
     for c in range(S.hp.shape[0]):
         e_el += S.hp[c, HP_EL]
         acc[A_WPRONY] += S.hp[c, HP_WPRONY]
         acc[A_VD] += S.hp[c, HP_VD]
         acc[A_DAMP] += S.hp[c, HP_DAMP]
         acc[A_BULK] += S.hp[c, HP_BULK]
+        # the same dissipations by material (chunks hold one material each): the loss split
+        mc = M.h_mat[c]
+        am[mc, AM_VD] += S.hp[c, HP_VD]
+        am[mc, AM_DAMP] += S.hp[c, HP_DAMP]
+        am[mc, AM_BULK] += S.hp[c, HP_BULK]
         ae += S.hp[c, HP_AE]
         if S.minJ[c] < jmin:
             jmin = S.minJ[c]
@@ -155,6 +171,8 @@ def step(M, S):
     acc[A_WG] += S.rp[RP_WG]
     acc[A_WR] += S.rp[RP_WR]
     acc[A_SD] += S.rp[RP_SD]
+    acc[A_RRA] += S.rp[RP_RRA]
+    acc[A_RRS] += S.rp[RP_RRS]
     se = S.rp[RP_SE]
     # 'lead' halves of the current step (see node_update): reported = accumulated - lead
     l_da = S.rp[RP_DA_L]
@@ -194,6 +212,8 @@ def step(M, S):
     en[E_WL] = acc[A_WL]
     en[E_WR] = acc[A_WR] - l_wr
     en[E_WC] = acc[A_WC]
+    en[E_RRA] = acc[A_RRA] - S.rp[RP_RRA_L]
+    en[E_RRS] = acc[A_RRS] - S.rp[RP_RRS_L]
     en[E_WK] = en[E_WP] + en[E_WG] + en[E_WL] + en[E_WR]
     tot = (en[E_KE] + en[E_IE] + en[E_VD] + en[E_DD] + en[E_FD] + en[E_AE] + en[E_CE]
            + en[E_CD] + en[E_SE] + en[E_SD] - en[E_WK])
@@ -250,6 +270,10 @@ def record(M, S, row):
             j += 1
         for k in range(3):
             row[j] = S.v[i, k]
+            j += 1
+    for mi in range(S.acc_mat.shape[0]):
+        for k in range(S.acc_mat.shape[1]):
+            row[j] = S.acc_mat[mi, k]
             j += 1
     return j
 

@@ -30,9 +30,11 @@ from .hex8 import (
     N_MATPAR,
 )
 from .integrator import (
+    AM_NAMES,
     ENERGY_NAMES,
     MODEL_FIELDS,
     N_ACC,
+    N_AM,
     N_EN,
     N_SC,
     PERSISTENT,
@@ -325,11 +327,18 @@ class Model:
                               np.zeros(3) if omega is None else np.asarray(omega, float))
         return b
 
-    def add_quarter_car(self, body, mass, k, c, height=0.5, preload=0.0, fixed=False) -> int:
+    def add_quarter_car(self, body, mass, k, c, height=0.5, preload=0.0, fixed=False,
+                        dead_load=0.0, extra_weight=0.0) -> int:
+        """Chassis of ``mass`` on a spring k (compressed by ``preload`` at the initial gap) and a
+        dashpot c above ``body``.  ``dead_load``: a constant compression force added to the
+        spring's (with k = 0 the body carries a dead load, whatever its travel).
+        ``extra_weight``: a constant downward force on the chassis beyond its own weight (the
+        rest of the vehicle resting on this corner; booked with the gravity work)."""
         self._check_mutable()
         self._qcars.append({"body": int(body), "mass": float(mass), "k": float(k), "c": float(c),
                                 "height": float(height), "preload": float(preload),
-                                "fixed": bool(fixed)})
+                                "fixed": bool(fixed), "dead_load": float(dead_load),
+                                "extra_weight": float(extra_weight)})
         return len(self._qcars) - 1
 
     def set_road(self, road: Road, nodes, mu=1.0, k_n=None, penalty_scale=0.1,
@@ -654,6 +663,9 @@ class Model:
         qL0 = _f64([q["height"] + (q["preload"] / q["k"] if q["k"] > 0 else 0.0)
                     for q in self._qcars])
         qf = _i64([int(q["fixed"]) for q in self._qcars])
+        qf0 = _f64([q["dead_load"] for q in self._qcars])
+        # chassis weight, downward positive (-(m g_z), so the default is m g to the last bit)
+        qw = _f64([-(q["mass"] * self.gravity[2]) + q["extra_weight"] for q in self._qcars])
         d = {
             "conn": np.ascontiguousarray(self._hconn, dtype=np.int32),
             "Bj": _f64(self._href["Bj"], (3, 3)), "V0": _f64(self._href["V0"]),
@@ -681,7 +693,7 @@ class Model:
             "rb_code": _i64([b["code"] for b in self._bodies], (6,)),
             "rb_val": _f64([b["val"] for b in self._bodies], (6,)),
             "rb_amp": _i64([b["amp"] for b in self._bodies], (6,)),
-            "qc_body": qb, "qc_mass": qm, "qc_k": qk, "qc_c": qcc, "qc_L0": qL0, "qc_fixed": qf,
+            "qc_body": qb, "qc_mass": qm, "qc_k": qk, "qc_c": qcc, "qc_L0": qL0, "qc_f0": qf0, "qc_w": qw, "qc_fixed": qf,
             "fpar": _f64([mu, x0, dx]),
             "probe": _i64(self._probes), "probe_X": _f64(self.X[self._probes], (3,)),
             "ipar": _i64([msearch, 8 * self.n_hex, 8 * self.n_hex + 4 * len(self._mconn),
@@ -744,6 +756,7 @@ class Model:
             "rb_ang": np.zeros((nb, 3)), "rb_vref": _f64(rb_vref, (3,)), "rb_out": np.zeros((nb, N_RO)),
             "qc_z": qz, "qc_v": qv, "qc_out": np.zeros((nq, N_QO)),
             "scal": scal, "acc": np.zeros(N_ACC), "en": np.zeros(N_EN),
+            "acc_mat": np.zeros((len(self.materials), N_AM)),
             "slots": np.zeros((self._n_slots, 3)), "fn": np.zeros((N, 3)),
             "hp": np.zeros((len(self._h_lo), N_HP)), "mp": np.zeros((len(self._m_lo), N_MP)),
             "pp": np.zeros((len(self._p_lo), 1)), "cp": np.zeros((len(MA.c_lo), N_CP)),
@@ -767,6 +780,8 @@ class Model:
             names += [f"bc{g}_fx", f"bc{g}_fy", f"bc{g}_fz"]
         for i in self._probes:
             names += [f"node{i}_{c}" for c in ("ux", "uy", "uz", "vx", "vy", "vz")]
+        for mi in range(len(self.materials)):
+            names += [f"mat{mi}_{n}" for n in AM_NAMES]
         return names
 
     def _hist_dict(self, rows):

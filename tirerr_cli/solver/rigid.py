@@ -16,8 +16,14 @@ x_i = X_c + R d_i, their velocities (x^{n+1} - x^n)/dt so that the element work
 increments see the true displacement.
 
 Quarter car (P Fig. 10): chassis mass m above the body's z, spring k and dashpot c in
-parallel; F_susp = k (L0 - (z_c - z_b)) - c (v_c - v_b) is the compression force (pushes
-the chassis up, the body down: spindle Fz), L0 set from the initial gap and the preload.
+parallel; F_susp = f0 + k (L0 - (z_c - z_b)) - c (v_c - v_b) is the compression force (pushes
+the chassis up, the body down: spindle Fz), L0 set from the initial gap and the preload, f0 a
+constant part (k = 0, f0 = F: a dead load on the body, as in the static load step). The chassis
+carries its weight W_c (m g unless more of the vehicle rests on it: PHYSICS §5.1).
+
+Body 0's x reaction also feeds the running rolling-resistance integrals (PHYSICS §5.2):
+sum |Rx| dUx and sum Rx dUx over every step, each reaction times the displacement of its own
+step [t^{n-1/2}, t^{n+1/2}], reported at t^n like the other work terms.
 """
 
 import math
@@ -35,8 +41,9 @@ N_RO = 18
 QO_Z, QO_V, QO_F = 0, 1, 2
 N_QO = 3
 # energy partial columns of the rigid/quarter-car update
-RP_KE, RP_DA, RP_WG, RP_WR, RP_SE, RP_SD, RP_DA_L, RP_WG_L, RP_WR_L, RP_SD_L = range(10)
-N_RP = 10
+(RP_KE, RP_DA, RP_WG, RP_WR, RP_SE, RP_SD, RP_DA_L, RP_WG_L, RP_WR_L, RP_SD_L, RP_RRA, RP_RRS,
+ RP_RRA_L, RP_RRS_L) = range(14)
+N_RP = 14
 
 
 @njit(**JIT)
@@ -74,8 +81,8 @@ def _solve3(A, b):
 @njit(**JIT)
 def rigid_update(x, v, fn, m, mphys, am, grav, rb_ptr, rb_nodes, rb_d, rb_mass, rb_mown,
                  rb_I0, rb_Iown, rb_dref, rb_code, rb_val, rb_amp, rb_xc, rb_vc, rb_R, rb_w,
-                 rb_ang, rb_vref, rb_out, qc_body, qc_mass, qc_k, qc_c, qc_L0, qc_fixed,
-                 qc_z, qc_v, qc_out, akind, apar, aoff, atab_t, atab_a, t, dt, dt_prev,
+                 rb_ang, rb_vref, rb_out, qc_body, qc_mass, qc_k, qc_c, qc_L0, qc_f0, qc_w,
+                 qc_fixed, qc_z, qc_v, qc_out, akind, apar, aoff, atab_t, atab_a, t, dt, dt_prev,
                  partial):
     """Advance all rigid bodies, their slave nodes and the quarter cars by one step."""
     dtn = 0.5 * (dt + dt_prev) if dt_prev > 0.0 else dt   # start: v0 taken as v^{-1/2}
@@ -90,6 +97,10 @@ def rigid_update(x, v, fn, m, mphys, am, grav, rb_ptr, rb_nodes, rb_d, rb_mass, 
     wgl = 0.0
     wrl = 0.0
     sdl = 0.0
+    rra = 0.0
+    rrs = 0.0
+    rral = 0.0
+    rrsl = 0.0
     nb = rb_mass.shape[0]
     nq = qc_mass.shape[0]
     gx = grav[0]
@@ -99,8 +110,8 @@ def rigid_update(x, v, fn, m, mphys, am, grav, rb_ptr, rb_nodes, rb_d, rb_mass, 
     for q in range(nq):
         b = qc_body[q]
         dz = qc_z[q] - rb_xc[b, 2]
-        fsusp[q] = qc_k[q] * (qc_L0[q] - dz) - qc_c[q] * (qc_v[q] - rb_vc[b, 2])
-        se += 0.5 * qc_k[q] * (qc_L0[q] - dz) ** 2
+        fsusp[q] = qc_f0[q] + qc_k[q] * (qc_L0[q] - dz) - qc_c[q] * (qc_v[q] - rb_vc[b, 2])
+        se += qc_f0[q] * (qc_L0[q] - dz) + 0.5 * qc_k[q] * (qc_L0[q] - dz) ** 2
         qc_out[q, QO_Z] = qc_z[q]
         qc_out[q, QO_F] = fsusp[q]
     vb_old = np.zeros(max(nb, 1))
@@ -155,6 +166,13 @@ def rigid_update(x, v, fn, m, mphys, am, grav, rb_ptr, rb_nodes, rb_d, rb_mass, 
             rb_out[b, RO_R + k] = Rk
             wr += Rk * 0.5 * (dt_prev * vo + dt * vnew[k])
             wrl += Rk * 0.5 * dt * vnew[k]
+            if b == 0 and k == 0:
+                h = 0.5 * (dt_prev * vo + dt * vnew[k])
+                hl = 0.5 * dt * vnew[k]
+                rra += abs(Rk) * abs(h)
+                rrs += Rk * h
+                rral += abs(Rk) * abs(hl)
+                rrsl += Rk * hl
         vb_old[b] = rb_vc[b, 2]
         # rotation: I^n = R I0 R^T
         I = Rm @ rb_I0[b] @ Rm.T
@@ -239,10 +257,10 @@ def rigid_update(x, v, fn, m, mphys, am, grav, rb_ptr, rb_nodes, rb_d, rb_mass, 
         if qc_fixed[q]:
             vn = 0.0
         else:
-            vn = vo + dtn * (fsusp[q] + qc_mass[q] * gz) / qc_mass[q]
+            vn = vo + dtn * (fsusp[q] - qc_w[q]) / qc_mass[q]
         ke += 0.5 * qc_mass[q] * vo * vn
-        wg += qc_mass[q] * gz * 0.5 * (dt_prev * vo + dt * vn)
-        wgl += qc_mass[q] * gz * 0.5 * dt * vn
+        wg -= qc_w[q] * 0.5 * (dt_prev * vo + dt * vn)
+        wgl -= qc_w[q] * 0.5 * dt * vn
         dvo = vo - vb_old[b]
         dvn = vn - rb_vc[b, 2]
         sd += qc_c[q] * dvo * 0.5 * (dt_prev * dvo + dt * dvn)
@@ -260,6 +278,10 @@ def rigid_update(x, v, fn, m, mphys, am, grav, rb_ptr, rb_nodes, rb_d, rb_mass, 
     partial[RP_WG_L] = wgl
     partial[RP_WR_L] = wrl
     partial[RP_SD_L] = sdl
+    partial[RP_RRA] = rra
+    partial[RP_RRS] = rrs
+    partial[RP_RRA_L] = rral
+    partial[RP_RRS_L] = rrsl
 
 
 @njit(**JIT)

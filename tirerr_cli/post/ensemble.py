@@ -1,0 +1,121 @@
+"""Ensembles over road seeds (PHYSICS §5.3): one random road is one realisation, so a sweep
+whose grid varies `road.seed` groups the points that differ only in the seed and reports the
+mean with its Student-t 95 % interval, mean ± t(0.975, n-1) s / sqrt(n), and a trend with
+speed only where the intervals support it.
+
+Plain functions on the sweep's rows (dicts of grid keys and result keys).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..artefacts import write_text
+
+SEED_KEY = "road.seed"
+SPEED_KEY = "vehicle.speed_kmh"
+# CONTRACT: ensemble.csv columns; crr_tyre_loss is added after them (beyond the contract)
+ENSEMBLE_METRICS = ("crr_effective", "crr_signed", "rr_effective_n", "rr_signed_mean_n")
+EXTRA_METRICS = ("crr_tyre_loss",)
+STATS = ("mean", "std", "ci95_low", "ci95_high")
+
+
+def t_interval(values) -> dict:
+    """Mean, sample standard deviation and the Student-t 95 % interval of the mean. With one
+    value there is no spread and no interval: std and the bounds are NaN."""
+    from scipy import stats
+
+    a = np.asarray([v for v in values if v is not None], float)
+    a = a[np.isfinite(a)]
+    n = int(a.size)
+    if n == 0:
+        return {"n": 0, "mean": math.nan, "std": math.nan, "ci95_low": math.nan, "ci95_high": math.nan}
+    mean = float(a.mean())
+    if n < 2:
+        return {"n": 1, "mean": mean, "std": math.nan, "ci95_low": math.nan, "ci95_high": math.nan}
+    sd = float(a.std(ddof=1))
+    half = float(stats.t.ppf(0.975, n - 1) * sd / math.sqrt(n))
+    return {"n": n, "mean": mean, "std": sd, "ci95_low": mean - half, "ci95_high": mean + half}
+
+
+def group_by_condition(rows: list[dict], keys: list[str]) -> tuple[list[str], dict[tuple, list[dict]]]:
+    """{values of the grid keys other than the seed: the finished rows of that condition}."""
+    gkeys = [k for k in keys if k != SEED_KEY]
+    groups: dict[tuple, list[dict]] = {}
+    for r in rows:
+        if r.get("status") == "ok":
+            groups.setdefault(tuple(r.get(k) for k in gkeys), []).append(r)
+    return gkeys, groups
+
+
+def ensemble_rows(rows: list[dict], keys: list[str]) -> tuple[list[str], list[dict]]:
+    gkeys, groups = group_by_condition(rows, keys)
+    out = []
+    for cond, rs in groups.items():
+        e = dict(zip(gkeys, cond))
+        e["n_seeds"] = len(rs)
+        for m in ENSEMBLE_METRICS + EXTRA_METRICS:
+            ti = t_interval([r.get(m) for r in rs])
+            for s in STATS:
+                e[f"{m}_{s}"] = ti[s]
+        out.append(e)
+    return gkeys, out
+
+
+def _fmt(v) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return "" if not math.isfinite(v) else f"{v:.6g}"
+    return str(v)
+
+
+def write_ensemble_csv(root: Path, keys: list[str], rows: list[dict]) -> Path:
+    """RUN_SWEEP/ensemble.csv (CONTRACT): the grid keys except road.seed, n_seeds, then
+    <metric>_mean, _std, _ci95_low, _ci95_high; empty where no interval exists (one seed)."""
+    gkeys, ens = ensemble_rows(rows, keys)
+    cols = gkeys + ["n_seeds"] + [f"{m}_{s}" for m in ENSEMBLE_METRICS + EXTRA_METRICS for s in STATS]
+    lines = [",".join(cols)] + [",".join(_fmt(e.get(c)) for c in cols) for e in ens]
+    return write_text(Path(root) / "ensemble.csv", "\n".join(lines) + "\n")
+
+
+def speed_trend(rows: list[dict], keys: list[str], metric: str) -> dict[tuple, dict]:
+    """Does `metric` rise or fall with speed, at 95 % confidence, per condition (grid keys other
+    than speed and seed)?
+
+    One spatial road serves every speed, so the points of one seed are paired across speeds:
+    each seed gives its own least-squares slope d(metric)/d(speed), and the verdict comes from
+    the Student-t 95 % interval of those slopes (n_seeds - 1 degrees of freedom). Needs two
+    speeds and two seeds with all of them."""
+    ckeys = [k for k in keys if k not in (SPEED_KEY, SEED_KEY)]
+    by: dict[tuple, dict] = {}
+    for r in rows:
+        if r.get("status") != "ok" or r.get(metric) is None or r.get(SPEED_KEY) is None:
+            continue
+        c = tuple(r.get(k) for k in ckeys)
+        by.setdefault(c, {}).setdefault(r.get(SEED_KEY), {})[float(r[SPEED_KEY])] = float(r[metric])
+    out = {}
+    for c, seeds in by.items():
+        speeds = sorted({s for d in seeds.values() for s in d})
+        full = [d for d in seeds.values() if len(d) == len(speeds)]
+        res = {"speeds_kmh": speeds, "n_seeds": len(full)}
+        if len(speeds) < 2:
+            res.update(verdict="one speed only: no trend", slope=t_interval([]))
+        else:
+            v = np.array(speeds)
+            slopes = [float(np.polyfit(v, [d[s] for s in speeds], 1)[0]) for d in full]
+            ti = t_interval(slopes)
+            res["slope"] = ti
+            if ti["n"] < 2:
+                res["verdict"] = "one seed: no interval, no trend can be stated"
+            elif ti["ci95_low"] > 0:
+                res["verdict"] = "rises with speed (95 % confidence)"
+            elif ti["ci95_high"] < 0:
+                res["verdict"] = "falls with speed (95 % confidence)"
+            else:
+                res["verdict"] = "no trend with speed at 95 % confidence (the interval of the slope contains 0)"
+        out[c] = res
+    return out

@@ -1,0 +1,60 @@
+"""The rolling start: a steady-rolling velocity field on the statically loaded tyre
+(PHYSICS §5.3; issue "a start that has settled before the measurement").
+
+Superposing a rigid spin v/R on the loaded tyre turns the flattened footprint with the wheel,
+so the road has to flatten the tread anew and the mismatch between the guessed radius and the
+free-rolling one kicks the wheel's rotational mode (22-25 Hz, lightly damped). In steady
+rolling the deformed shape is stationary in the axle frame and the material flows through it
+(what ABAQUS/Standard's steady-state transport computes before an explicit rolling run): a
+material point at reference angle Theta sits at chi(Theta + w t), so its velocity in the axle
+frame is -w d(chi)/d(theta) (the wheel turns towards -theta when it rolls towards +x, see
+mesh/revolve.py). On the revolved mesh, with the loaded positions x_k of one section node in
+the sector planes k,
+
+    T_k = (x_{k+1} - x_{k-1}) / (2 sin(d_theta))
+
+is d(chi)/d(theta), exact (T = e_y x x) wherever the shape is a rigidly turned circle, so away
+from the footprint the start is the rigid spin; in the footprint T follows the flattened tread.
+Footprint nodes are at rest on the road in free rolling, v - w T_x = 0, which gives the
+free-rolling radius R_e = T_x at the footprint centre (for a belted tyre: the belt's
+circumference, not the loaded radius) and w = v / R_e.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def sector_tangent(x: np.ndarray, n_sectors: int, n_section: int) -> np.ndarray:
+    """d(chi)/d(theta) per node of a revolved mesh (node id = k * n_section + p), periodic in k."""
+    if x.shape[0] != n_sectors * n_section:
+        raise ValueError(f"{x.shape[0]} nodes is not {n_sectors} sectors x {n_section} section nodes")
+    xs = x.reshape(n_sectors, n_section, 3)
+    dth = 2.0 * np.pi / n_sectors
+    t = (np.roll(xs, -1, axis=0) - np.roll(xs, 1, axis=0)) / (2.0 * np.sin(dth))
+    return t.reshape(-1, 3)
+
+
+def free_rolling_radius(x: np.ndarray, tangent: np.ndarray, tread_nodes: np.ndarray,
+                        road_z: np.ndarray, centre_x: float, touch_tol_m: float = 0.2e-3) -> float:
+    """R_e = mean T_x of the touching tread nodes in the middle half of the footprint (NaN when
+    none touch). `road_z`: road height under each tread node."""
+    xt = x[tread_nodes]
+    touch = xt[:, 2] <= road_z + touch_tol_m
+    if not touch.any():
+        return float("nan")
+    dx = xt[touch, 0] - centre_x
+    a, b = float(dx.min()), float(dx.max())
+    mid = np.abs(dx - 0.5 * (a + b)) <= 0.25 * (b - a) + 1e-12
+    return float(np.mean(tangent[tread_nodes[touch][mid], 0]))
+
+
+def steady_rolling_velocity(x: np.ndarray, v_static: np.ndarray, centre: np.ndarray, speed_m_s: float,
+                            omega: float, tangent: np.ndarray, rigid_nodes: np.ndarray) -> np.ndarray:
+    """Velocity of steady rolling at speed v (+x) and spin w (about +y): v e_x - w T for the
+    deformable nodes, the rigid rotation v e_x + w e_y x (x - c) for the rim's nodes."""
+    vel = v_static + np.array([speed_m_s, 0.0, 0.0]) - omega * tangent
+    r = x[rigid_nodes] - centre
+    rigid = np.stack([r[:, 2], np.zeros(len(r)), -r[:, 0]], axis=1)  # e_y x r
+    vel[rigid_nodes] = v_static[rigid_nodes] + np.array([speed_m_s, 0.0, 0.0]) + omega * rigid
+    return vel
