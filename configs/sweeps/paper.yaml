@@ -3,8 +3,8 @@
 # 95 % interval and say where CRR rises or falls with speed at 95 % confidence (PHYSICS §5.3).
 name: paper
 base: ../paper_base.yaml
-grid:
+grid:                          # seed first: the points run one complete seed after another
+  road.seed: [1, 2, 3, 4, 5]
   vehicle.speed_kmh: [30, 60, 90]
   road.surface: [smooth_runway, rough_runway]
-  road.seed: [1, 2, 3, 4, 5]
 workers: 1

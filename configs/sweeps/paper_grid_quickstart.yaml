@@ -3,8 +3,8 @@
 # an hour on 2 cores. `make paper` runs the same grid at paper fidelity (configs/paper_base.yaml).
 name: paper_grid_quickstart
 base: ../quickstart.yaml
-grid:
+grid:                          # seed first: the points run one complete seed after another
+  road.seed: [1, 2, 3, 4, 5]
   vehicle.speed_kmh: [30, 60, 90]
   road.surface: [smooth_runway, rough_runway]
-  road.seed: [1, 2, 3, 4, 5]
-workers: 1
+workers: 2

@@ -75,6 +75,37 @@ def loss_components(loss: dict) -> dict[str, float]:
     return out
 
 
+def loss_figure_parts(loss: dict, min_share: float = 0.005) -> dict[str, float]:
+    """The loss split grouped for a stacked figure: Prony per component, Rayleigh and bulk
+    viscosity together, the other terms; parts under `min_share` of the largest are dropped."""
+    parts = {f"Prony {c}": float(v) for c, v in (loss.get("prony") or {}).items()}
+    parts["Rayleigh + bulk viscosity"] = (sum((loss.get("rayleigh") or {}).values())
+                                          + sum((loss.get("bulk_viscosity") or {}).values())
+                                          + float(loss.get("rayleigh_mass", 0.0)))
+    for key, label in (("friction", "friction"), ("contact_damping", "contact damping"),
+                       ("suspension_damper", "suspension damper"), ("stored_change", "stored energy change")):
+        parts[label] = float(loss.get(key, 0.0))
+    parts["work of gravity and pressure (-)"] = -float(loss.get("other_external_work", 0.0))
+    big = max((abs(v) for v in parts.values()), default=0.0)
+    return {k: v for k, v in parts.items() if abs(v) >= min_share * big}
+
+
+def stacked_bars(ax, parts_list: list[dict], scale: list[float]):
+    """Stacked bars of signed parts (positive up, negative down), one colour per part name."""
+    import matplotlib.pyplot as plt
+
+    names = list(dict.fromkeys(n for p in parts_list for n in p))
+    cmap = plt.get_cmap("tab20")
+    pos = np.zeros(len(parts_list))
+    neg = np.zeros(len(parts_list))
+    for i, n in enumerate(names):
+        vals = np.array([p.get(n, 0.0) / s for p, s in zip(parts_list, scale)])
+        ax.bar(range(len(parts_list)), vals, bottom=np.where(vals >= 0, pos, neg), label=n,
+               color=cmap(i % 20), width=0.7)
+        pos += np.where(vals >= 0, vals, 0.0)
+        neg += np.where(vals < 0, vals, 0.0)
+
+
 def _loss_section(res: dict, plt, save_figure, fig_dir: Path):
     """Table and stacked bar of where the energy goes (PHYSICS §5.4); ('', None) if absent."""
     from ..report.html import table
@@ -98,18 +129,12 @@ def _loss_section(res: dict, plt, save_figure, fig_dir: Path):
             "flat road); the suspension damper's share is a vehicle loss.</p>")
     body += table(["term", "J/m", "J per revolution", "per metre / Fz"], rows, fmt="{:.4g}")
     fig, ax = plt.subplots(figsize=(7, 4.2))
-    pos = neg = 0.0
-    for k, v in parts.items():
-        ax.bar([0], [v / fz], bottom=[pos if v >= 0 else neg], label=k, width=0.5)
-        if v >= 0:
-            pos += v / fz
-        else:
-            neg += v / fz
-    ax.plot([0], [res["crr_signed"]], "k_", ms=40, mew=2, label="CRR signed (rig work)")
+    stacked_bars(ax, [loss_figure_parts(loss)], [fz])
+    ax.hlines(res["crr_signed"], -0.45, 0.45, colors="k", lw=2, label="CRR signed (rig work)")
     ax.set_xticks([])
-    ax.set_xlim(-1, 2.5)
+    ax.set_xlim(-0.8, 0.8)
     ax.set_ylabel("energy per metre / Fz")
-    ax.legend(fontsize=7, loc="upper right")
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.02, 0.5))
     fig_ = (save_figure(fig, fig_dir / "post_loss_split.png"),
             "Where the rig's work goes: the tyre's losses by source and component, the suspension "
             "damper and the change of stored energy, per metre over Fz.")

@@ -192,6 +192,7 @@ def compute(cfg, hist: dict, road: dict) -> dict:
         "speed_kmh": v.speed_kmh,
         "wong_fr": metrics.wong_fr(v.speed_kmh),
         "surface": str(road.get("surface", cfg.road.surface)),
+        "road_seed": int(road.get("seed", cfg.road.seed)),
         "profile": cfg.road.profile,
     }
     return res, spectra["fx"]

@@ -1,5 +1,6 @@
-"""Collect the run folders of `make sweep` (one `tirerr run` per make target) into
-summary.csv and the sweep report, as `tirerr sweep` does for its own grid.
+"""Collect the run folders of `make sweep` (one `tirerr run` per make target), or the finished
+points of any sweep folder, into summary.csv, ensemble.csv and the sweep report, as
+`tirerr sweep` does for its own grid.
 
     python -m tirerr_cli.post.sweep_collect runs/sweep
 """
@@ -13,7 +14,7 @@ from pathlib import Path
 from .sweep import EXTRA_KEYS, RESULT_KEYS, write_summary
 from .sweep_report import build_sweep_report
 
-KEYS = ["vehicle.speed_kmh", "road.surface"]
+KEYS = ["vehicle.speed_kmh", "road.surface", "road.seed"]
 
 
 def collect(root: Path) -> Path:
@@ -21,11 +22,13 @@ def collect(root: Path) -> Path:
     for d in sorted(p for p in Path(root).iterdir() if p.is_dir() and p.name != "report"):
         res_p = d / "results.json"
         if not res_p.is_file():
-            rows.append({"vehicle.speed_kmh": None, "road.surface": d.name, **{k: None for k in RESULT_KEYS},
+            rows.append({"vehicle.speed_kmh": None, "road.surface": d.name, "road.seed": None,
+                         **{k: None for k in RESULT_KEYS},
                          "wall_s": None, "status": "failed: no results.json"})
             continue
         res = json.loads(res_p.read_text())
-        row = {"vehicle.speed_kmh": res["speed_kmh"], "road.surface": res["surface"]}
+        row = {"vehicle.speed_kmh": res["speed_kmh"], "road.surface": res["surface"],
+               "road.seed": res.get("road_seed")}
         row.update({k: res.get(k) for k in RESULT_KEYS + EXTRA_KEYS})
         row.update(wall_s=None, status="ok")
         rows.append(row)

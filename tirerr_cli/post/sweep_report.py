@@ -54,28 +54,19 @@ def _loss_stack(rows, keys, rep: Path) -> list[tuple[str, str]]:
     import matplotlib.pyplot as plt
 
     from ..report.html import save_figure
-    from .report import loss_components
+    from .report import loss_figure_parts, stacked_bars
 
     ok = [r for r in rows if r.get("status") == "ok" and isinstance(r.get("loss_per_m_j"), dict)
           and r.get("fz_n")]
     if not ok:
         return []
     labels = [", ".join(str(r.get(k)) for k in keys) for r in ok]
-    parts = [loss_components(r["loss_per_m_j"]) for r in ok]
-    names = list(dict.fromkeys(n for p in parts for n in p))
-    fig, ax = plt.subplots(figsize=(max(6, 0.5 * len(ok) + 3), 4.5))
-    pos = np.zeros(len(ok))
-    neg = np.zeros(len(ok))
-    for n in names:
-        vals = np.array([p.get(n, 0.0) / r["fz_n"] for p, r in zip(parts, ok)])
-        base = np.where(vals >= 0, pos, neg)
-        ax.bar(range(len(ok)), vals, bottom=base, label=n)
-        pos += np.where(vals >= 0, vals, 0)
-        neg += np.where(vals < 0, vals, 0)
-    ax.plot(range(len(ok)), [r.get("crr_signed") for r in ok], "k_", ms=20, mew=2, label="CRR signed (rig work)")
+    fig, ax = plt.subplots(figsize=(max(6, 0.35 * len(ok) + 4), 4.5))
+    stacked_bars(ax, [loss_figure_parts(r["loss_per_m_j"]) for r in ok], [r["fz_n"] for r in ok])
+    ax.plot(range(len(ok)), [r.get("crr_signed") for r in ok], "k_", ms=10, mew=2, label="CRR signed (rig work)")
     ax.set_xticks(range(len(ok)), labels, rotation=60, ha="right", fontsize=7)
     ax.set_ylabel("energy per metre / Fz")
-    ax.legend(fontsize=7, ncol=2)
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
     ax.grid(alpha=0.3, axis="y")
     return [(save_figure(fig, rep / "sweep_loss_split.png"),
              "Where the rig's work goes, per point: the tyre's own losses by source (their sum over "
@@ -170,6 +161,9 @@ def build_sweep_report(root: Path, keys: list[str], rows: list[dict]) -> Path:
         ("crr_signed", "CRR from the signed mean Fx", "sweep_crr_signed.png",
          "CRR from the signed mean Fx (the rig's work per metre over Fz, which the energy audit "
          "supports) vs speed, with Wong's flat-road f_r"),
+        ("crr_tyre_loss", "CRR from the tyre's own losses", "sweep_crr_tyre_loss.png",
+         "CRR from the tyre's own losses (crr_tyre_loss: what a drum measures) vs speed; shaded: "
+         "measured flat-road CRR of passenger tyres, 0.0065-0.012 (PHYSICS §6)"),
     ):
         cond_keys, ser = _series(rows, keys, metric)
         if not ser:
@@ -178,6 +172,8 @@ def build_sweep_report(root: Path, keys: list[str], rows: list[dict]) -> Path:
         for c, (sp, mean, lo, hi) in ser.items():
             lab = ", ".join(str(v) for v in c) or metric
             ax.errorbar(sp, mean, yerr=[mean - lo, hi - mean], marker="o", capsize=3, label=lab)
+        if metric == "crr_tyre_loss":
+            ax.axhspan(0.0065, 0.012, color="g", alpha=0.12, label="measured flat road (PHYSICS §6)")
         if metric in ("crr_effective", "crr_signed"):
             v = np.linspace(20, 100, 50)
             ax.plot(v, [metrics.wong_fr(s) for s in v], "k--", label="Wong flat road (P 23)")

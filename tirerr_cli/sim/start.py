@@ -13,11 +13,11 @@ the sector planes k,
 
     T_k = (x_{k+1} - x_{k-1}) / (2 sin(d_theta))
 
-is d(chi)/d(theta), exact (T = e_y x x) wherever the shape is a rigidly turned circle, so away
-from the footprint the start is the rigid spin; in the footprint T follows the flattened tread.
+is d(chi)/d(theta), exact (T = -e_y x x, so that -w T = w e_y x x) wherever the shape is a rigidly
+turned circle, so away from the footprint the start is the rigid spin; in the footprint T follows the flattened tread.
 Footprint nodes are at rest on the road in free rolling, v - w T_x = 0, which gives the
-free-rolling radius R_e = T_x at the footprint centre (for a belted tyre: the belt's
-circumference, not the loaded radius) and w = v / R_e.
+free-rolling radius R_e = T_x at the footprint centre (for a belted tyre it lies between the
+loaded and the unloaded radius: the belt hardly stretches as it flattens) and w = v / R_e.
 """
 
 from __future__ import annotations

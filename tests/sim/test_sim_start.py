@@ -1,0 +1,54 @@
+"""The steady-rolling start (sim/start.py) on a revolved ring: exact rigid spin where the shape
+is a turned circle, footprint nodes at rest on the road, the free-rolling radius from them."""
+
+import numpy as np
+import pytest
+
+from tirerr_cli.sim import start
+
+
+def _ring(n_sec=48, radii=(0.30, 0.35, 0.37)):
+    th = 2 * np.pi * np.arange(n_sec) / n_sec
+    r = np.asarray(radii)
+    x = np.stack([np.sin(th)[:, None] * r, np.broadcast_to([0.0, 0.01, 0.02], (n_sec, len(r))),
+                  -np.cos(th)[:, None] * r], axis=2)
+    return x.reshape(-1, 3), n_sec, len(r)
+
+
+def test_tangent_of_a_turned_circle_is_the_rigid_spin():
+    x, n, p = _ring()
+    t = start.sector_tangent(x, n, p)
+    rigid = np.stack([x[:, 2], np.zeros(len(x)), -x[:, 0]], axis=1)  # e_y x x
+    np.testing.assert_allclose(t, -rigid, atol=1e-14)  # d(chi)/d(theta) = -e_y x x
+    v = start.steady_rolling_velocity(x, np.zeros_like(x), np.zeros(3), 10.0, 10.0 / 0.37, t,
+                                      np.arange(p))  # the first sector's nodes as rigid
+    np.testing.assert_allclose(v, [10.0, 0, 0] + (10.0 / 0.37) * rigid, atol=1e-12)
+    with pytest.raises(ValueError):
+        start.sector_tangent(x[:-1], n, p)
+
+
+def test_footprint_nodes_start_at_rest_and_give_the_free_rolling_radius():
+    x, n, p = _ring(n_sec=90)
+    R_l = 0.36
+    xf = x.copy()
+    flat = xf[:, 2] < -R_l
+    xf[flat, 2] = -R_l  # the tread flattened on the road z = -R_l
+    tread = np.arange(len(x))[np.arange(len(x)) % p == p - 1]
+    t = start.sector_tangent(xf, n, p)
+    road = np.full(len(tread), -R_l)
+    R_e = start.free_rolling_radius(xf, t, tread, road, 0.0)
+    touch = tread[xf[tread, 2] <= -R_l + 1e-9]
+    # independent: the middle half of the touching nodes, by their travel position
+    xs = xf[touch, 0]
+    mid = touch[np.abs(xs) <= 0.25 * (xs.max() - xs.min()) + 1e-12]
+    assert R_e == pytest.approx(np.mean(t[mid, 0]), rel=1e-12)
+    assert R_l < R_e <= 0.37 + 1e-12
+    v = 10.0
+    vel = start.steady_rolling_velocity(xf, np.zeros_like(xf), np.zeros(3), v, v / R_e, t, np.zeros(0, int))
+    # inside the footprint (both sector neighbours on the road too) the nodes move along the road,
+    # and they are near rest at its middle
+    inner = [i for i in touch if xf[(i + p) % len(xf), 2] <= -R_l + 1e-9 and xf[(i - p) % len(xf), 2] <= -R_l + 1e-9]
+    assert len(inner) >= 3
+    assert np.all(np.abs(vel[inner, 2]) < 1e-9)
+    assert np.all(np.abs(vel[mid, 0]) < 0.02 * v)
+    assert start.free_rolling_radius(xf, t, tread, road - 0.1, 0.0) != start.free_rolling_radius(xf, t, tread, road, 0.0)
