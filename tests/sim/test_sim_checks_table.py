@@ -27,3 +27,19 @@ def test_footprint_bounds_from_the_node_spacing():
     # 40 mm every 20 mm: at most 80 mm, below 110 mm whatever the resolution
     assert _static(0.040, 0.020)["1. footprint length bounds (mm)"][2] == "outside band"
     assert "1. footprint length bounds (mm)" not in _static(0.1)
+
+
+def test_load_and_stationarity_rows():
+    c = {"static_road_load_n": 2994.9, "wheel_load_n": 3000.0, "chassis_mass_kg": 280.4,
+         "unsprung_mass_kg": 25.7}
+    st = {"fx_mean_per_revolution_n": [11.7, 11.7, 11.7], "fx_std_per_revolution_n": [6.0, 6.0, 5.9],
+          "fx_mean_drift": -0.0004, "fx_std_drift": -0.015}
+    rows = {r[0]: r for r in check_rows(c, {}, {"stationarity": st, "profile": "flat"})}
+    assert rows["0. static road load (N), end of the load step"][2] == "within 1 %"
+    assert rows["4. stationarity: drift of the per-revolution Fx standard deviation"][2] == "<= 5 %"
+    off = {r[0]: r for r in check_rows({**c, "static_road_load_n": 3250.0}, {},
+                                       {"stationarity": {**st, "fx_std_drift": 0.2}, "profile": "flat"})}
+    assert off["0. static road load (N), end of the load step"][2].startswith("off by +8.3")
+    assert off["4. stationarity: drift of the per-revolution Fx standard deviation"][2] == "> 5 % (not stationary)"
+    rough = {r[0]: r for r in check_rows(c, {}, {"stationarity": {**st, "fx_mean_drift": 1.9}, "profile": "psd"})}
+    assert "judge by the ensemble" in rough["4. stationarity: drift of the per-revolution Fx mean"][2]

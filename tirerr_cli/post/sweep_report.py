@@ -99,7 +99,8 @@ def _ensemble_section(rows, keys) -> str:
     if "vehicle.speed_kmh" in keys:
         items = []
         for m, name in (("crr_effective", "CRR by the paper's |Fx| metric"),
-                        ("crr_signed", "CRR from the signed mean Fx")):
+                        ("crr_signed", "CRR from the signed mean Fx"),
+                        ("crr_tyre_loss", "CRR from the tyre's own losses")):
             for c, res in speed_trend(rows, keys, m).items():
                 cond = ", ".join(str(v) for v in c) or "all points"
                 sl = res["slope"]

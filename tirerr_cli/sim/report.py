@@ -64,9 +64,14 @@ def check_rows(c: dict, attrs: dict, res: dict | None = None) -> list[list]:
             d = st[key]
             per = st["fx_mean_per_revolution_n" if key == "fx_mean_drift" else "fx_std_per_revolution_n"]
             ok = abs(d) <= STATIONARITY_LIMIT
+            # on a random road each revolution rolls over its own stretch of road, so its Fx
+            # statistics vary with the realisation too: there the ensemble over seeds decides
+            rough = (res or {}).get("profile") not in (None, "flat")
             rows.append([f"4. stationarity: drift of the per-revolution Fx {name}",
                          f"{100 * d:+.1f} % ({', '.join(f'{v:.1f}' for v in per)} N)",
-                         "<= 5 %" if ok else "> 5 % (not stationary)"])
+                         "<= 5 %" if ok else ("> 5 % (uneven road: each revolution sees its own stretch "
+                                              "of road; judge by the ensemble over seeds)" if rough
+                                              else "> 5 % (not stationary)")])
     am = float(attrs.get("added_mass_fraction", 0.0))
     rows.append(["3. added mass from scaling", f"{100 * am:.2f} %", "<= 2 %" if am <= 0.02 else "> 2 % (coarse model)"])
     return rows
