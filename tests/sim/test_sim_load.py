@@ -8,7 +8,7 @@ import pytest
 
 from tirerr_cli.config import ConfigError, load_config
 from tirerr_cli.sim.inputs import load_materials, load_mesh, load_road
-from tirerr_cli.sim.tyre import TyreModelFactory
+from tirerr_cli.sim.tyre import PhaseSpec, TyreModelFactory
 
 ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.slow
@@ -25,8 +25,10 @@ def test_chassis_mass_from_the_load_or_by_hand(tiny_chain):
     fac, cfg = _factory(run, [])
     ld = fac.load()
     g = cfg.vehicle.gravity_m_s2
-    # independent: the tyre's mass from mesh.h5 (the mesh stage's own component table)
-    assert ld["tyre_mass_kg"] == pytest.approx(fac.mesh.mass_kg, rel=1e-9)
+    # the load uses mesh.h5's tyre mass; independent: the masses the solver lumps on the nodes of
+    # the model it runs (every node, cords included; the rim body's own mass taken off)
+    model = fac.build(PhaseSpec("load", None, "loaded", True))
+    assert ld["tyre_mass_kg"] == pytest.approx(model.total_mass() - cfg.vehicle.rim_mass_kg, rel=1e-9)
     assert ld["chassis_mass_kg"] == pytest.approx(3000 / g - 12.0 - ld["tyre_mass_kg"], rel=1e-12)
     assert ld["chassis_weight_n"] + ld["unsprung_mass_kg"] * g == pytest.approx(3000.0, rel=1e-12)
     fac2, _ = _factory(run, ["vehicle.chassis_mass_kg=200", "vehicle.wheel_load_n=4000"])

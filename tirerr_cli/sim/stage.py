@@ -50,6 +50,7 @@ class SimulationRun:
         self.pre_hist: dict[str, list[np.ndarray]] = {}
         self.meta: dict = {"phase": "inflate", "inputs_sha256": ctx.inputs_sha256}
         self.frames = FrameStore()
+        self._tangent = None  # d(chi)/d(theta) of the loaded shape, set by the load step
         self._stop = False
         self.stop_at_step = ctx.extra.get("stop_at_step")
         self.wall0 = time.perf_counter()
@@ -267,13 +268,10 @@ class SimulationRun:
         w = v / self.meta["initial_rolling_radius_m"]
         c = st["rb_xc"][0].copy()
         omega = np.array([0.0, w, 0.0])
-        tangent = getattr(self, "_tangent", None)
-        if tangent is None and self.meta.get("rolling_start") == "steady_rolling":
-            # resumed between the load step and the start: the loaded shape is in the state
-            tangent = start.sector_tangent(st["x"], int(self.mesh.attrs["circumferential_elements"]),
-                                           int(self.mesh.attrs["section_nodes"]))
-        if tangent is not None:
-            st["v"] = start.steady_rolling_velocity(st["x"], st["v"], c, v, w, tangent, self.fac.rim_nodes)
+        # set by _phase_load, which always runs in the same process before the start (a
+        # checkpoint is only written inside a phase, so a resume repeats the load step's end)
+        if self._tangent is not None:
+            st["v"] = start.steady_rolling_velocity(st["x"], st["v"], c, v, w, self._tangent, self.fac.rim_nodes)
         else:
             st["v"] = st["v"] + np.array([v, 0.0, 0.0]) + np.cross(omega, st["x"] - c)
         st["rb_vc"][0] = st["rb_vc"][0] + np.array([v, 0.0, 0.0])

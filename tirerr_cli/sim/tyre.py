@@ -92,13 +92,10 @@ class TyreModelFactory:
 
     # -- the load (PHYSICS §5.1) -----------------------------------------------------------
     def unsprung_mass_kg(self) -> float:
-        """Rim plus tyre: the mass the model's gravity acts on below the suspension (the tyre's
-        nodal masses as the solver lumps them, cords included)."""
-        m = Model(self.mesh.nodes_m)
-        ids = self._materials(m, None)
-        m.add_hexes(self.mesh.hex, np.array([ids[c] for c in self.mesh.hex_component], np.int64))
-        self._add_membranes(m)
-        return m.total_mass() + self.cfg.vehicle.rim_mass_kg
+        """Rim plus tyre: the mass gravity acts on below the suspension. The tyre's is mesh.h5's
+        (the mesh stage's component table, with the same densities the solver lumps: a test
+        holds the two equal)."""
+        return self.mesh.mass_kg + self.cfg.vehicle.rim_mass_kg
 
     def load(self) -> dict:
         """Chassis mass and the constant force on the chassis that make the static road load
@@ -152,13 +149,12 @@ class TyreModelFactory:
             ))
         return ids
 
-    def _add_membranes(self, model: Model, warn: bool = False):
+    def _add_membranes(self, model: Model):
         mesh = self.mesh
         for layer, quads in mesh.membranes.items():
             cp = self.mats.cords.get(layer)
             if cp is None:
-                if warn:
-                    log.warning("no reinforcement named %s in materials: its membranes are left out", layer)
+                log.warning("no reinforcement named %s in materials: its membranes are left out", layer)
                 continue
             model.add_membranes(
                 quads, E_c=cp.modulus_pa, A_c=cp.area_m2, s=cp.spacing_m,
@@ -173,7 +169,7 @@ class TyreModelFactory:
         ids = self._materials(model, phase.alpha_per_s)
         mat_of_elem = np.array([ids[c] for c in mesh.hex_component], np.int64)
         model.add_hexes(mesh.hex, mat_of_elem)
-        self._add_membranes(model, warn=True)
+        self._add_membranes(model)
         p_pa = cfg.tyre.inflation_kpa * 1e3
         model.add_pressure(self.faces, p_pa, Amplitude.smooth_ramp(cfg.simulation.inflation_time_s))
         g = cfg.vehicle.gravity_m_s2
