@@ -116,3 +116,125 @@ def read_config_yaml(path: str | Path) -> str:
     with h5py.File(path, "r") as f:
         v = f["config_yaml"][()]
     return v.decode() if isinstance(v, bytes) else str(v)
+
+
+# --- upstream artefacts are input too -------------------------------------------------------
+# Each artefact, the stage that writes it, and what a reader needs of it (CONTRACT: Artefacts).
+PRODUCERS = {
+    "materials.h5": "fit-materials",
+    "mesh.h5": "build-mesh",
+    "road.h5": "gen-road",
+    "sim.h5": "simulate",
+    "results.h5": "postprocess",
+    "results.json": "postprocess",
+}
+REQUIRED = {
+    "materials.h5": ("rubbers",),
+    "mesh.h5": ("nodes_m", "hex", "hex_component", "membranes", "sets/bead_nodes",
+                "sets/inner_faces", "sets/tread_nodes", "@outer_diameter_m", "@mass_kg"),
+    "road.h5": ("profile/x_m", "profile/z_m", "@flat_length_m", "@transition_length_m", "@calc_start_m"),
+    "sim.h5": ("history/time_s", "history/x_m", "history/spindle_fx_n", "history/energy"),
+    "results.h5": ("@crr_effective",),
+}
+HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
+
+
+def _layout(version: str) -> tuple[str, ...]:
+    """The artefact layout a version writes: its major.minor (a patch release keeps the layout)."""
+    return tuple(str(version).split(".")[:2])
+
+
+def exc_reason(exc: BaseException) -> str:
+    text = str(exc).strip().strip("\"'")
+    # h5py: "Unable to synchronously open object (object 'x' doesn't exist)" -> the bracket
+    if "(" in text and text.endswith(")"):
+        text = text[text.index("(") + 1:-1]
+    return text or type(exc).__name__
+
+
+def rebuild_hint(path: str | Path) -> str:
+    producer = PRODUCERS.get(Path(path).name)
+    if producer is None:
+        return "delete it and rerun the stage that writes it"
+    return f"rerun `tirerr {producer} CONFIG --force` (or `tirerr run CONFIG`, which rebuilds it)"
+
+
+def damaged(path: str | Path, why: str):
+    """The ConfigError (exit 2) for an artefact that cannot be used: the file, why, the fix."""
+    from .config import ConfigError
+
+    return ConfigError(f"{path} is damaged ({why}): {rebuild_hint(path)}")
+
+
+def artefact_problem(path: str | Path) -> str | None:
+    """Why `path` is not a usable artefact of the stage that writes files of its name, or None.
+
+    Checks, in order: a regular file, the HDF5 signature, that HDF5 opens it (a copy cut short
+    fails here: the superblock records the end of file), the contract attributes, the stage
+    that wrote it, a layout this version reads, and what readers of it need (REQUIRED)."""
+    path = Path(path)
+    if not path.exists():
+        return "missing"
+    if not path.is_file():
+        return "not a regular file"
+    if path.suffix == ".json":
+        try:
+            json.loads(path.read_text())
+        except (ValueError, UnicodeDecodeError) as exc:
+            return f"not valid JSON: {exc}"
+        return None
+    with open(path, "rb") as fh:
+        if fh.read(8) != HDF5_SIGNATURE:
+            return "not an HDF5 file"
+    try:
+        with h5py.File(path, "r") as f:
+            attrs = f.attrs
+            if "stage" not in attrs or "tirerr_version" not in attrs:
+                return "no tirerr stage stamp: not a tirerr artefact"
+            stage = str(attrs["stage"])
+            want = PRODUCERS.get(path.name)
+            if want is not None and stage != want:
+                return f"written by stage {stage}, not {want}"
+            version = str(attrs["tirerr_version"])
+            if _layout(version) != _layout(__version__):
+                return f"written by tirerr {version}, whose layout tirerr {__version__} does not read"
+            for need in ("@inputs_sha256", "config_yaml") + REQUIRED.get(path.name, ()):
+                if need.startswith("@"):
+                    if need[1:] not in attrs:
+                        return f"attribute '{need[1:]}' is missing"
+                elif need not in f:
+                    return f"'{need}' is missing"
+    except OSError as exc:
+        return exc_reason(exc)
+    return None
+
+
+def check_artefact(path: str | Path) -> None:
+    """Raise the exit-2 ConfigError if `path` is not a usable artefact (see artefact_problem)."""
+    why = artefact_problem(path)
+    if why == "missing":
+        from .config import ConfigError
+
+        producer = PRODUCERS.get(Path(path).name, "the stage that writes it")
+        raise ConfigError(f"{path} is missing: run `tirerr {producer} CONFIG` first (or `tirerr run CONFIG`)")
+    if why is not None:
+        raise damaged(path, why)
+
+
+@contextlib.contextmanager
+def read_artefact(path: str | Path) -> Iterator[h5py.File]:
+    """Open an upstream artefact for reading; anything it lacks or cannot give (a dataset, an
+    attribute, a block of data) becomes one exit-2 message naming the file and the fix."""
+    try:
+        with h5py.File(path, "r") as f:
+            yield f
+    except (KeyError, OSError, ValueError, TypeError, IndexError) as exc:
+        raise damaged(path, exc_reason(exc)) from None
+
+
+def read_json(path: str | Path) -> Any:
+    """A JSON artefact (results.json); one that does not parse is damaged (exit 2, the fix)."""
+    try:
+        return json.loads(Path(path).read_text())
+    except (ValueError, UnicodeDecodeError) as exc:
+        raise damaged(path, f"not valid JSON: {exc}") from None

@@ -12,13 +12,15 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from pydantic import Field, ValidationError
+from pydantic import Field, ValidationError, model_validator
 
 from .materials.schema import MaterialsCfg
 from .mesh.schema import TyreCfg
 from .road.schema import RoadCfg
 from .schema_base import Strict, is_path_key
 from .sim.schema import ContactCfg, SimulationCfg, VehicleCfg
+
+MIN_SAMPLES_PER_REV = 64
 
 
 class ConfigError(Exception):
@@ -34,6 +36,27 @@ class Config(Strict):
     road: RoadCfg = RoadCfg()
     contact: ContactCfg = ContactCfg()
     simulation: SimulationCfg = SimulationCfg()
+
+    @model_validator(mode="after")
+    def _history_resolves_a_revolution(self) -> Config:
+        # the per-revolution statistics, the stationarity check and the Fx spectrum read the
+        # history samples; fewer than MIN_SAMPLES_PER_REV per revolution would end postprocess
+        # after a whole simulation, so refuse it here
+        import math
+
+        from .road.sections import outer_diameter_m
+
+        try:
+            rev_s = math.pi * outer_diameter_m(self.tyre.size) / (self.vehicle.speed_kmh / 3.6)
+        except ValueError:
+            return self  # tyre.size reports its own error
+        most = rev_s / MIN_SAMPLES_PER_REV
+        if self.simulation.history_interval_s > most:
+            raise ValueError(
+                f"simulation.history_interval_s = {self.simulation.history_interval_s:g} s gives fewer "
+                f"than {MIN_SAMPLES_PER_REV} history samples per revolution at {self.vehicle.speed_kmh:g} "
+                f"km/h (one revolution takes {rev_s:.3g} s); allowed: <= {most:.3g} s")
+        return self
 
 
 def _read_yaml(path: Path) -> dict:
@@ -140,7 +163,7 @@ def _format_validation(exc: ValidationError) -> str:
         got = err.get("input")
         if err["type"] not in ("extra_forbidden", "missing") and not isinstance(got, dict):
             msg = f"{msg} (got {got!r})"
-        lines.append(f"{loc or '<top>'}: {msg}")
+        lines.append(f"{loc}: {msg}" if loc else msg)
     # One message for the user: the first problem, with a count of the rest.
     more = f" (and {len(lines) - 1} more problem(s))" if len(lines) > 1 else ""
     return f"config error: {lines[0]}{more}"

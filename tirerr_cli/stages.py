@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import importlib
 import logging
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from . import artefacts
-from .config import Config, section, to_yaml
+from .config import Config, ConfigError, section, to_yaml
 
 log = logging.getLogger("tirerr")
 
@@ -77,7 +78,25 @@ def stage_module(stage: Stage):
 
 
 def run_dir_for(cfg: Config, out: str | Path | None) -> Path:
-    return Path(out) if out else Path(cfg.output_dir) / cfg.name
+    if out:
+        return writable_folder(Path(out), "--out")
+    return writable_folder(Path(cfg.output_dir) / cfg.name, "output_dir/name")
+
+
+def writable_folder(path: Path, what: str) -> Path:
+    """`path` as a folder the run may write into (made when missing), or one exit-2 message
+    naming the path: a regular file, a path inside a file, or a folder that is not writable."""
+    for anc in (path, *path.parents):
+        if not anc.exists():
+            continue
+        if not anc.is_dir():
+            if anc == path:
+                raise ConfigError(f"{what} {path}: is a file, not a folder; name a folder (it is made if missing)")
+            raise ConfigError(f"{what} {path}: {anc} is a file, so no folder can be made inside it")
+        if not os.access(anc, os.W_OK | os.X_OK):
+            raise ConfigError(f"{what} {path}: {anc} is not writable")
+        break
+    return path
 
 
 def compute_inputs_hash(cfg: Config, stage: Stage, run_dir: Path) -> str:
@@ -88,25 +107,28 @@ def compute_inputs_hash(cfg: Config, stage: Stage, run_dir: Path) -> str:
 
 
 def check_upstream(stage: Stage, run_dir: Path) -> None:
-    from .config import ConfigError
-
+    """Every upstream artefact must exist and be whole, of the stage that writes it, in a layout
+    this version reads: otherwise one exit-2 message naming the file and the command that
+    rebuilds it (upstream artefacts are input too)."""
     for u in stage.upstream:
-        if not (run_dir / u).is_file():
-            producer = next(s.name for s in STAGES if s.artefact == u)
-            raise ConfigError(
-                f"{stage.name} needs {run_dir / u}: run `tirerr {producer}` first (or `tirerr run`)"
-            )
+        artefacts.check_artefact(run_dir / u)
 
 
 def execute(stage: Stage, cfg: Config, run_dir: Path, force: bool = False, skip_unchanged: bool = False, **extra) -> bool:
     """Run one stage; returns False when skipped because its inputs are unchanged."""
     check_upstream(stage, run_dir)
-    run_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        run_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f"run folder {run_dir}: cannot be made ({exc.strerror or exc})") from None
     h = compute_inputs_hash(cfg, stage, run_dir)
     target = run_dir / stage.artefact
     if skip_unchanged and not force and artefacts.stored_inputs_sha256(target) == h:
-        log.info("%s: inputs unchanged, skipped (%s)", stage.name, target)
-        return False
+        why = artefacts.artefact_problem(target)
+        if why is None:
+            log.info("%s: inputs unchanged, skipped (%s)", stage.name, target)
+            return False
+        log.warning("%s is damaged (%s): rebuilding it", target, why)
     ctx = StageContext(cfg=cfg, run_dir=run_dir, stage=stage, inputs_sha256=h, force=force, extra=extra)
     stage_module(stage).run(ctx)
     log.info("%s: wrote %s", stage.name, target)

@@ -3,7 +3,6 @@ one comes from fit-materials) and the quickstart / paper mesh settings."""
 
 from __future__ import annotations
 
-import h5py
 import pytest
 
 RUBBER_DENSITY = dict(tread=1150.0, sidewall=1120.0, apex=1180.0, inner_liner=1100.0)
@@ -20,7 +19,10 @@ PAPER = dict(circumferential_elements=120, tread_layers=2, sidewall_layers=2, ta
 
 
 def write_materials(path, drop_rubber: str | None = None):
-    with h5py.File(path, "w") as f:
+    from tirerr_cli.artefacts import open_artefact
+
+    # stamped as fit-materials stamps its artefact: build-mesh checks the stamp before reading
+    with open_artefact(path, "fit-materials", "written-by-the-mesh-tests", "{}\n") as f:
         for n, rho in RUBBER_DENSITY.items():
             if n != drop_rubber:
                 f.create_group(f"rubbers/{n}").attrs["density_kg_m3"] = rho

@@ -72,3 +72,19 @@ def test_speed_trend_is_paired_over_seeds():
     assert tr[("flat",)]["verdict"].startswith("no trend")
     one = speed_trend(_rows([1], {"rough_runway": 1e-5}), keys, "crr_effective")
     assert one[("rough_runway",)]["verdict"].startswith("one seed")
+
+
+def test_sweep_report_opens_with_crr_against_speed_and_the_ensemble(tmp_path):
+    """The sweep report's first content is the CRR-against-speed figure and the ensemble table
+    (the answer first); the points table and the other figures follow."""
+    from tirerr_cli.post.sweep_report import build_sweep_report
+
+    rows = _rows([1, 2, 3], {"rough_runway": 1e-4})
+    page = build_sweep_report(tmp_path, ["road.seed", "vehicle.speed_kmh", "road.surface"], rows).read_text()
+    after_title = page.split("</h1>", 1)[1].lstrip()
+    assert after_title.startswith("<section id='summary'>"), after_title[:200]
+    summary = after_title.split("</section>", 1)[0]
+    assert "<img src='sweep_crr.png'" in summary and "Ensemble over road seeds" in summary
+    assert summary.index("sweep_crr.png") < summary.index("Ensemble over road seeds")
+    rest = after_title.split("</section>", 1)[1]
+    assert "<h2>Points</h2>" in rest and "sweep_rr.png" in rest and "sweep_rr.png" not in summary

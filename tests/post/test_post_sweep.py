@@ -15,7 +15,7 @@ pytestmark = pytest.mark.slow
 runner = CliRunner()
 
 CONTRACT_COLS = ["rr_effective_n", "crr_effective", "rr_signed_mean_n", "flat_length_m",
-                 "transition_length_m", "wall_s", "status"]
+                 "transition_length_m", "wall_s", "invocation_wall_s", "status"]
 
 
 @pytest.fixture(scope="module")
@@ -50,12 +50,22 @@ def test_sweep_runs_grid_survives_failure_and_skips_finished(sweep_file):
     assert rows[1]["status"].startswith("failed") and "blew up" in rows[1]["status"]
     assert (out / "report" / "index.html").is_file()
     assert (out / "ensemble.csv").is_file()
-    wall_first = float(rows[0]["wall_s"])
+    import h5py
+
+    with h5py.File(out / "energy_error_limit-0.05" / "sim.h5") as f:
+        sim_wall = float(f.attrs["wall_s"])
+    # wall_s is the simulation's own time, from sim.h5; the invocation took longer (every stage)
+    assert float(rows[0]["wall_s"]) == pytest.approx(sim_wall, abs=0.06)
+    assert float(rows[0]["invocation_wall_s"]) > float(rows[0]["wall_s"])
+    inv_first = float(rows[0]["invocation_wall_s"])
     res = runner.invoke(app, ["sweep", str(sw), "--out", str(out)])
     assert res.exit_code == 0
     again = _rows(out / "summary.csv")
     assert again[0]["status"] == "ok" and again[0]["crr_effective"] == rows[0]["crr_effective"]
-    assert float(again[0]["wall_s"]) < wall_first  # every stage skipped: inputs unchanged
+    # every stage skipped (inputs unchanged): the invocation was short, the simulation's time stays
+    assert float(again[0]["invocation_wall_s"]) < inv_first
+    assert again[0]["wall_s"] == rows[0]["wall_s"]
+    assert again[1]["wall_s"] == ""  # the failed point has no sim.h5
 
 
 def test_sweep_on_dask_local_cluster(sweep_file):

@@ -22,7 +22,7 @@ def test_outer_diameter_from_size(size, d_mm):
     assert outer_diameter_m(size) * 1e3 == pytest.approx(d_mm, abs=1e-9)
 
 
-@pytest.mark.parametrize("revs", [1, 3, 4.5])
+@pytest.mark.parametrize("revs", [1, 3, 5])  # whole revolutions: a fraction is refused (test_frame_schema_ranges)
 def test_calc_length_is_revolutions_of_the_circumference(revs):
     sec = road_sections(cfg_of(calc_revolutions=revs))
     assert sec.calc_length_m == pytest.approx(revs * math.pi * 0.7392, rel=1e-12)

@@ -128,8 +128,24 @@ def test_hex_kernel_with_rates_matches_a_numpy_reference():
     formulas (PHYSICS §1.2-1.3: exact Prony recursion, Edot = (C^n - C^{n-1}) / (2 dt) with
     F^{n-1} = F - dt Fdot, LS-DYNA bulk viscosity in compression), written from dN and the
     hourglass vectors gamma, not from the kernel's butterfly and tuple algebra."""
-    from tirerr_cli.solver.hex8 import (HG, HP_AE, HP_BULK, HP_DAMP, HP_EL, HP_VD, HP_WPRONY, M_CD,
-                                        M_K0, M_LAM0, M_MU0, M_Q1, M_Q2, M_RHO, N_HP, hex_forces)
+    from tirerr_cli.solver.hex8 import (
+        HG,
+        HP_AE,
+        HP_BULK,
+        HP_DAMP,
+        HP_EL,
+        HP_VD,
+        HP_WPRONY,
+        M_CD,
+        M_K0,
+        M_LAM0,
+        M_MU0,
+        M_Q1,
+        M_Q2,
+        M_RHO,
+        N_HP,
+        hex_forces,
+    )
     g, tau = (0.3, 0.15), (2e-5, 3e-4)
     m, X = _one_hex_model(prony_g=g, prony_tau=tau, beta=2e-4)
     m.set_dt(1e-9)

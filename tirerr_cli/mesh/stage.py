@@ -25,6 +25,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from ..artefacts import damaged, read_artefact
 from ..config import Config, ConfigError
 from .mass import bead_density, component_table, membrane_table, steel_fraction
 from .quality import hex_quality, hex_volumes, quad_areas
@@ -78,10 +79,11 @@ def make_section(cfg: Config) -> Section:
 def read_materials(path: Path) -> tuple[dict, dict]:
     """Rubber densities and reinforcement attrs from materials.h5."""
     rubbers, reinf = {}, {}
-    with h5py.File(path, "r") as f:
+    with read_artefact(path) as f:
         for name, g in f.get("rubbers", {}).items():
-            if "density_kg_m3" in g.attrs:
-                rubbers[name] = float(g.attrs["density_kg_m3"])
+            if "density_kg_m3" not in g.attrs:  # fit-materials writes it for every rubber
+                raise damaged(path, f"rubbers/{name} has no attribute 'density_kg_m3'")
+            rubbers[name] = float(g.attrs["density_kg_m3"])
         for name, g in f.get("reinforcements", {}).items():
             reinf[name] = {k: float(v) for k, v in g.attrs.items() if np.ndim(v) == 0 and np.issubdtype(np.asarray(v).dtype, np.number)}
     return rubbers, reinf

@@ -79,16 +79,23 @@ def revolution_bounds(
 
 
 def effective_rr(x_m, fx_n, rim_angle_rad, x_start: float, n_rev: int = 3,
-                 abs_work_j=None, signed_work_j=None) -> dict:
+                 abs_work_j=None, signed_work_j=None, window_m: float | None = None) -> dict:
     """RR_e = (RR_1 + RR_2 + RR_3)/3 over three revolutions (P 22), with the signed metric beside it.
 
     ``abs_work_j`` / ``signed_work_j``: running integrals sum |Fx| |dUx| and sum Fx dUx taken
     over every solver step (PHYSICS §5.2), on the samples of x; without them the integrals
     are formed from the samples of Fx (trapezoid), which misses force content above the
-    sampling Nyquist."""
+    sampling Nyquist. ``window_m``: instead of whole revolutions, one window of that travel
+    (a calculation length below one revolution)."""
     e = energy_abs_fx(x_m, fx_n) if abs_work_j is None else np.asarray(abs_work_j, float)
     w = work_signed_fx(x_m, fx_n) if signed_work_j is None else np.asarray(signed_work_j, float)
-    b = revolution_bounds(x_m, rim_angle_rad, x_start, n_rev)
+    if window_m is None:
+        b = revolution_bounds(x_m, rim_angle_rad, x_start, n_rev)
+    else:  # a check run shorter than one revolution: one window of that travel
+        end = min(x_start + window_m, float(np.asarray(x_m)[-1]))
+        if end <= x_start:
+            raise ValueError(f"the run ends before the calculation window starts at x={x_start:.3f} m")
+        b = [(x_start, end)]
     per_rev = [rr_over(x_m, e, lo, hi) for lo, hi in b]
     signed = [rr_over(x_m, w, lo, hi) for lo, hi in b]
     return {

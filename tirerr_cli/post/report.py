@@ -3,20 +3,18 @@ rim rotation (P Fig. 16), spindle forces and the energy audit."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 
+from ..artefacts import read_artefact, read_json
 from . import metrics
 from .stage import DISSIPATIONS, read_history
 
 
 def _fx_psd_figure(plt, save_figure, res: dict, results_h5: Path, fig_dir: Path):
     """The Fx spectrum that postprocess stored in results.h5, or None (older results)."""
-    import h5py
-
-    with h5py.File(results_h5, "r") as f:
+    with read_artefact(results_h5) as f:
         if "fx_psd" not in f:
             return None
         fr, psd = f["fx_psd/f_hz"][()], f["fx_psd/psd_n2_per_hz"][()]
@@ -150,7 +148,7 @@ def section(cfg, run_dir: Path, fig_dir: Path):
 
     from ..report.html import Section, save_figure, table
 
-    res = json.loads(res_path.read_text())
+    res = read_json(res_path)
     h = read_history(sim_path)
     x = h["x_m"] - h["x_m"][0]
     fz_n = res["fz_n"]

@@ -12,7 +12,7 @@ from __future__ import annotations
 import h5py
 import numpy as np
 
-from ..artefacts import write_json
+from ..artefacts import damaged, read_artefact, write_json
 from ..config import ConfigError
 from . import metrics
 
@@ -30,8 +30,16 @@ STORED = {"kinetic_j": "kinetic", "internal_j": "internal (elastic + Prony branc
 OTHER_WORK = ("gravity_work_j", "pressure_work_j")
 
 
+# the history channels postprocess and the report read (CONTRACT: sim.h5)
+HISTORY_NEEDED = ("time_s", "x_m", "rim_angle_rad", "rim_omega_rad_s", "spindle_fx_n",
+                  "spindle_fz_n", "contact_force_n")
+
+
 def read_history(path) -> dict[str, np.ndarray]:
-    with h5py.File(path, "r") as f:
+    with read_artefact(path) as f:
+        lacking = [k for k in HISTORY_NEEDED if k not in f["history"]]
+        if lacking:
+            raise damaged(path, f"history/{lacking[0]} is missing")
         h = {k: f["history"][k][()] for k in f["history"] if isinstance(f["history"][k], h5py.Dataset)}
         ge = f["history/energy"]
         h["energy"] = {k: ge[k][()] for k in ge if isinstance(ge[k], h5py.Dataset)}
@@ -77,7 +85,7 @@ def loss_split(per_m, energy: dict, by_component: dict) -> dict:
 
 
 def read_road_attrs(path) -> dict:
-    with h5py.File(path, "r") as f:
+    with read_artefact(path) as f:
         return dict(f.attrs)
 
 
@@ -86,7 +94,9 @@ def compute(cfg, hist: dict, road: dict) -> dict:
     checks = hist.get("checks", {})
     x = hist["x_m"] - hist["x_m"][0]
     fx = hist["spindle_fx_n"]
-    n_rev = int(round(cfg.road.calc_revolutions))
+    calc_rev = float(cfg.road.calc_revolutions)
+    partial = calc_rev < 1  # a short check run: one window of the calculation length
+    n_rev = 1 if partial else int(round(calc_rev))
     calc_start = float(road["calc_start_m"])
     # the paper's integral and the signed one over every solver step (PHYSICS §5.2), when the
     # simulation wrote them; else from the samples
@@ -95,11 +105,15 @@ def compute(cfg, hist: dict, road: dict) -> dict:
         eff = metrics.effective_rr(
             x, fx, hist["rim_angle_rad"], calc_start, n_rev,
             abs_work_j=hist["rr_abs_work_j"] if per_step else None,
-            signed_work_j=hist["rr_signed_work_j"] if per_step else None)
+            signed_work_j=hist["rr_signed_work_j"] if per_step else None,
+            window_m=float(road["calc_length_m"]) if partial else None)
     except ValueError as exc:
         raise ConfigError(f"postprocess: {exc}; lengthen the road or the simulation") from None
     lo, hi = eff["revolution_bounds_m"][0][0], eff["revolution_bounds_m"][-1][1]
     L = hi - lo
+    # travel per rim revolution over the window (the rolling circumference), from the rim angle
+    turned = abs(float(np.diff(np.interp([lo, hi], x, hist["rim_angle_rad"]))[0]))
+    rev_len = 2.0 * np.pi * L / turned if turned > 0 else float("nan")
     # every CRR divides by the mean road normal force over its own window (PHYSICS §5.1)
     fz_n = metrics.window_mean(x, hist["contact_force_n"], lo, hi)
     fz_static = float(checks.get("static_road_load_n", checks.get("static_contact_force_n", float("nan"))))
@@ -185,9 +199,10 @@ def compute(cfg, hist: dict, road: dict) -> dict:
         "rr_integrals": "per_step" if per_step else "history_samples",
         "crr_tyre_loss": loss["tyre_total"] / fz_n,
         "loss_per_m_j": loss,
-        "loss_per_revolution_j": {"tyre_total": loss["tyre_total"] * L / n_rev,
-                                  "suspension_damper": loss["suspension_damper"] * L / n_rev,
-                                  "stored_change": loss["stored_change"] * L / n_rev},
+        "loss_per_revolution_j": {"tyre_total": loss["tyre_total"] * rev_len,
+                                  "suspension_damper": loss["suspension_damper"] * rev_len,
+                                  "stored_change": loss["stored_change"] * rev_len},
+        "calc_window": "partial revolution (a check run)" if partial else f"{n_rev} revolutions",
         "stationarity": stat,
         "speed_kmh": v.speed_kmh,
         "wong_fr": metrics.wong_fr(v.speed_kmh),

@@ -109,9 +109,24 @@ def run_point(base: str, assign: dict, sets: list[str], out_dir: str, threads: i
         why = tail[-1] if tail else f"exit {proc.returncode}"
         row.update({k: None for k in RESULT_KEYS + EXTRA_KEYS})
         row["status"] = f"failed: {why}"[:300]
-    row["wall_s"] = round(wall, 2)
+    # the point's cost is its simulation's own wall time (summed over resumes); the invocation
+    # that just ran may have skipped every stage
+    row["wall_s"] = sim_wall_s(Path(out_dir))
+    row["invocation_wall_s"] = round(wall, 2)
     row["run_dir"] = str(out_dir)
     return row
+
+
+def sim_wall_s(run_dir: Path) -> float | None:
+    """The simulate stage's own wall time from RUN/sim.h5 (attr wall_s), or None."""
+    import h5py
+
+    try:
+        with h5py.File(Path(run_dir) / "sim.h5", "r") as f:
+            v = f.attrs.get("wall_s")
+    except OSError:
+        return None
+    return None if v is None else round(float(v), 1)
 
 
 def run_sweep(path: Path, sets: list[str], out: Path | None, force: bool, scheduler: str | None) -> Path:
@@ -150,7 +165,8 @@ def run_sweep(path: Path, sets: list[str], out: Path | None, force: bool, schedu
 
 
 def write_summary(root: Path, keys: list[str], rows: list[dict]) -> Path:
-    cols = keys + list(RESULT_KEYS) + ["wall_s", "status"]
+    # wall_s: the simulation's own wall time (sim.h5); invocation_wall_s: the last `tirerr run`
+    cols = keys + list(RESULT_KEYS) + ["wall_s", "invocation_wall_s", "status"]
     lines = [",".join(cols)]
     for r in rows:
         lines.append(",".join("" if r.get(c) is None else str(r.get(c)) for c in cols))

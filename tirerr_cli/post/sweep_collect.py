@@ -11,7 +11,7 @@ import json
 import sys
 from pathlib import Path
 
-from .sweep import EXTRA_KEYS, RESULT_KEYS, write_summary
+from .sweep import EXTRA_KEYS, RESULT_KEYS, sim_wall_s, write_summary
 from .sweep_report import build_sweep_report
 
 KEYS = ["vehicle.speed_kmh", "road.surface", "road.seed"]
@@ -30,7 +30,7 @@ def collect(root: Path) -> Path:
         row = {"vehicle.speed_kmh": res["speed_kmh"], "road.surface": res["surface"],
                "road.seed": res.get("road_seed")}
         row.update({k: res.get(k) for k in RESULT_KEYS + EXTRA_KEYS})
-        row.update(wall_s=None, status="ok")
+        row.update(wall_s=sim_wall_s(d), invocation_wall_s=None, status="ok", run_dir=str(d))
         rows.append(row)
     path = write_summary(Path(root), KEYS, rows)
     build_sweep_report(Path(root), KEYS, rows)

@@ -186,13 +186,23 @@ def build_sweep_report(root: Path, keys: list[str], rows: list[dict]) -> Path:
         ax.grid(alpha=0.3)
         figs.append((save_figure(fig, rep / fname), cap + "; bars: Student-t 95 % interval of the "
                      "mean over road seeds (none where a point has one seed)."))
+    # the answer first: the CRR-against-speed figures (P Fig. 18), then the ensemble table
+    lead = [f for f in figs if f[0].startswith("sweep_crr")]
+    figs = [f for f in figs if f not in lead]
     figs += _loss_stack(rows, keys, rep)
     figs += _history_overlay(rows, keys, rep)
     cols = keys + ["rr_effective_n", "crr_effective", "rr_signed_mean_n", "crr_signed", "crr_tyre_loss",
-                   "fz_n", "flat_length_m", "wall_s", "status"]
-    body = _ensemble_section(rows, keys)
-    body += "<h2>Points</h2>" + table(cols, [[r.get(c, "") if r.get(c) is not None else "" for c in cols]
-                                            for r in rows])
+                   "fz_n", "flat_length_m", "wall_s", "invocation_wall_s", "status"]
+
+    def fig_html(items):
+        return "".join(f"<figure><img src='{png}' alt='{html.escape(cap)}'><figcaption>"
+                       f"{html.escape(cap)}</figcaption></figure>" for png, cap in items)
+
+    body = "<section id='summary'>" + fig_html(lead) + _ensemble_section(rows, keys) + "</section>"
+    body += ("<h2>Points</h2><p>wall_s: the simulation's own wall time (sim.h5); invocation_wall_s: "
+             "the last <code>tirerr run</code> of the point, which skips the stages whose inputs are "
+             "unchanged.</p>")
+    body += table(cols, [[r.get(c, "") if r.get(c) is not None else "" for c in cols] for r in rows])
     # what the paper's |Fx| metric measures, point by point (postprocess: fluctuation of Fx)
     fcols = keys + ["rr_effective_n", "fx_gaussian_abs_mean_n", "fx_std_n", "fx_peak_frequency_hz"]
     frows = [[r.get(c) if r.get(c) is not None else "" for c in fcols] for r in rows
@@ -209,7 +219,7 @@ def build_sweep_report(root: Path, keys: list[str], rows: list[dict]) -> Path:
     body += table(["surface", "coefficient"], BOSCH_CAR)
     parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>tirerr sweep {html.escape(root.name)}</title><style>{CSS}</style></head><body>",
              f"<h1>tirerr sweep: {html.escape(root.name)}</h1>", body]
-    for png, cap in figs:
-        parts.append(f"<figure><img src='{png}' alt='{html.escape(cap)}'><figcaption>{html.escape(cap)}</figcaption></figure>")
+    if figs:
+        parts.append("<h2>More figures</h2>" + fig_html(figs))
     parts.append("</body></html>")
     return write_text(rep / "index.html", "\n".join(parts))

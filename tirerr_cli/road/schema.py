@@ -98,7 +98,8 @@ class RoadCfg(Strict):
     transition_length_m: Literal["auto"] | float = "auto"
     transition_revolutions: float = Field(2.0, gt=0, le=100)
     fade_in_fraction: float = Field(0.5, gt=0, le=1)
-    calc_revolutions: float = Field(3, gt=0, le=100)
+    # a whole number of revolutions, or below 1 for a short check run (validator below)
+    calc_revolutions: float = Field(3, ge=0.25, le=100)
     run_out_m: float = Field(1.0, ge=0, le=100)
 
     @field_validator("band_cycles_per_m")
@@ -123,6 +124,25 @@ class RoadCfg(Strict):
         if v != "auto" and not (v >= 0 and v < 1e5):
             raise ValueError("must be 'auto' or a length >= 0 m (and below 1e5 m)")
         return v
+
+    @field_validator("calc_revolutions")
+    @classmethod
+    def _whole_revolutions(cls, v: float) -> float:
+        # the metric sums whole revolutions (P 21-22): the fraction of 2.5 would be simulated and
+        # dropped; below one revolution postprocess takes the calculation length as one window
+        if v >= 1 and abs(v - round(v)) > 1e-9:
+            raise ValueError("must be a whole number of revolutions (the paper uses 3), or below 1 "
+                             "for a short check run (one partial-revolution window)")
+        return float(round(v)) if v >= 1 else float(v)
+
+    @model_validator(mode="after")
+    def _cleat_is_sampled(self) -> RoadCfg:
+        if self.profile == "cleat" and self.cleat.width_mm < 2 * self.spacing_mm:
+            raise ValueError(
+                f"cleat.width_mm = {self.cleat.width_mm:g} mm is narrower than two road samples "
+                f"(spacing_mm = {self.spacing_mm:g} mm): the profile could not draw it; refine "
+                f"spacing_mm to <= {self.cleat.width_mm / 2:g} mm")
+        return self
 
     @field_validator("file")
     @classmethod

@@ -69,11 +69,35 @@ def _check_size(cfg, sec: Sections) -> None:
         )
 
 
+START_GAP_M = 0.5e-3  # the simulate stage sets the datum this far below the inflated tread
+
+
+def _check_start_clear(cfg, prof: Profile) -> None:
+    """The tyre stands at x = 0 with its lowest tread point START_GAP_M above the datum; a
+    road that rises into the tyre there (no flat length and no fade-in) would start the load
+    step with the tread inside the road, which the penalty contact throws out (a blow-up).
+    Refused here, with the nominal tread circle of diameter D as the tyre's shape."""
+    r = 0.5 * outer_diameter_m(cfg.tyre.size)
+    x, z = prof.x_m, prof.z_m
+    sel = np.abs(x) <= 0.5 * r
+    if not sel.any():
+        return
+    clearance = START_GAP_M + r - np.sqrt(r * r - x[sel] ** 2)
+    over = z[sel] - clearance
+    i = int(np.argmax(over))
+    if over[i] > 0.0:
+        raise ConfigError(
+            f"road: the road rises {z[sel][i] * 1e3:.2f} mm at x = {x[sel][i]:.3f} m, into the tyre "
+            f"standing at the start (its tread is {clearance[i] * 1e3:.2f} mm above the datum there): "
+            "give road.flat_length_m > 0 or a transition_length_m that fades the roughness in")
+
+
 def build_road(cfg) -> Road:
     """Everything road.h5 holds, computed from the config (no file written)."""
     sec = road_sections(cfg)
     _check_size(cfg, sec)
     prof = build_profile(cfg, sec)
+    _check_start_clear(cfg, prof)
     road = cfg.road
     dx = prof.spacing_m
     n, est = welch_psd_m3(prof.record_z_m, dx)

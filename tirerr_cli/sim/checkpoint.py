@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import json
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -21,8 +22,19 @@ def save(path: Path, state: dict[str, np.ndarray], history: dict[str, np.ndarray
 
 
 def load(path: Path) -> tuple[dict, dict, dict]:
-    with np.load(path, allow_pickle=False) as z:
-        state = {k[6:]: z[k] for k in z.files if k.startswith("state/")}
-        history = {k[8:]: z[k] for k in z.files if k.startswith("history/")}
-        meta = json.loads(bytes(z["meta_json"]).decode())
+    """The checkpoint's state, history and meta; a file that is not a whole checkpoint (cut
+    short, another format, no phase) is one exit-2 message saying what to do."""
+    from ..config import ConfigError
+
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            state = {k[6:]: z[k] for k in z.files if k.startswith("state/")}
+            history = {k[8:]: z[k] for k in z.files if k.startswith("history/")}
+            meta = json.loads(bytes(z["meta_json"]).decode())
+        if "scal" not in state or "phase" not in meta:
+            raise ValueError("no solver state or phase in it")
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile, UnicodeDecodeError) as exc:
+        raise ConfigError(
+            f"{path} is damaged ({exc}): delete it and run `tirerr simulate CONFIG --force` "
+            "(the simulation starts afresh)") from None
     return state, history, meta

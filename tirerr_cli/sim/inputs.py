@@ -8,6 +8,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from ..artefacts import read_artefact
+
 
 @dataclass
 class RubberProps:
@@ -66,7 +68,7 @@ class RoadProfile:
 
 
 def load_materials(path: Path) -> Materials:
-    with h5py.File(path, "r") as f:
+    with read_artefact(path) as f:
         rub = {}
         for name, g in f["rubbers"].items():
             a = g.attrs
@@ -88,7 +90,7 @@ def load_materials(path: Path) -> Materials:
 
 
 def load_mesh(path: Path) -> TyreMesh:
-    with h5py.File(path, "r") as f:
+    with read_artefact(path) as f:
         names = [n.decode() if isinstance(n, bytes) else str(n) for n in f["hex_component"].attrs["names"]]
         mem, dirs = {}, {}
         for k, d in f["membranes"].items():
@@ -117,5 +119,5 @@ def load_mesh(path: Path) -> TyreMesh:
 
 
 def load_road(path: Path) -> RoadProfile:
-    with h5py.File(path, "r") as f:
+    with read_artefact(path) as f:
         return RoadProfile(f["profile/x_m"][()], f["profile/z_m"][()], dict(f.attrs))

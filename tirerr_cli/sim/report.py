@@ -7,6 +7,8 @@ from pathlib import Path
 
 import h5py
 
+from ..artefacts import read_artefact, read_json
+
 # PHYSICS §6 plausibility bands and the check limits
 BANDS = {
     "vertical_stiffness_n_per_mm": (180.0, 330.0),
@@ -85,7 +87,7 @@ def section(cfg, run_dir: Path, fig_dir: Path):
 
     from ..report.html import Section, save_figure, table
 
-    with h5py.File(p, "r") as f:
+    with read_artefact(p) as f:
         h = {k: f["history"][k][()] for k in f["history"] if isinstance(f["history"][k], h5py.Dataset)}
         ge = f["history/energy"]
         e = {k: ge[k][()] for k in ge if isinstance(ge[k], h5py.Dataset)}
@@ -93,7 +95,7 @@ def section(cfg, run_dir: Path, fig_dir: Path):
         attrs = dict(f.attrs)
     meta = json.loads(attrs.get("meta_json", "{}"))
     rp = Path(run_dir) / "results.json"
-    res = json.loads(rp.read_text()) if rp.is_file() else None
+    res = read_json(rp) if rp.is_file() else None
     body = table(["check", "value", "verdict"], check_rows(c, attrs, res))
     body += table(
         ["run", "value"],

@@ -25,7 +25,8 @@ class VehicleCfg(Strict):
     carries W; a chassis that alone weighs more than W is refused.
     """
 
-    speed_kmh: float = Field(30.0, gt=0, le=300)
+    # below 1 km/h rolling is quasi-static: an explicit dynamic model would need hours per metre
+    speed_kmh: float = Field(30.0, ge=1, le=300)
     wheel_load_n: float = Field(3000.0, gt=0, le=1e6)
     chassis_mass_kg: Literal["auto"] | float = "auto"
     gravity_m_s2: float = Field(9.8, gt=0, le=100)
@@ -62,7 +63,9 @@ class ContactCfg(Strict):
 
 class SimulationCfg(Strict):
     time_step_safety: float = Field(0.9, gt=0, le=1)
-    target_dt_s: float | None = Field(None, gt=0)
+    # mass scaling up to this step; the simulate stage refuses one that adds more than
+    # MAX_ADDED_MASS_FRACTION of the tyre's mass (the dynamics would be another tyre's)
+    target_dt_s: float | None = Field(None, gt=0, le=1e-4)
     # Flanagan-Belytschko stiffness kappa (1 = exact pure bending of a cube).  0.25, not the
     # 0.1 of metal crash models: at 0.1 the stiff apex compound, squeezed between main ply and
     # turn-up, lets an hourglass zig-zag grow during inflation (~1 mm, AE/IE 12 % on the paper
@@ -75,5 +78,8 @@ class SimulationCfg(Strict):
     checkpoint_interval_s: float = Field(120.0, gt=0)
     threads: int = Field(0, ge=0, le=256)
     inflation_time_s: float = Field(0.02, gt=0)
-    settle_time_s: float = Field(0.12, ge=0)
+    # the static load step: the chassis is held and the load lands on the tyre at once, damped
+    # quasi-statically; under ~5 periods of the tyre's vertical mode (80-100 Hz) the rim's
+    # overshoot can crush the tread (settle_time_s 0 blew up on the tiny tyre in the range walk)
+    settle_time_s: float = Field(0.12, ge=0.05)
     energy_error_limit: float = Field(0.05, gt=0, le=10)

@@ -27,6 +27,8 @@ from .tyre import PhaseSpec, TyreModelFactory
 
 log = logging.getLogger("tirerr")
 
+# more added mass than this and the dynamics are another tyre's: refused, not run
+MAX_ADDED_MASS_FRACTION = 0.10
 CHUNK_STEPS = 1000  # steps between progress / signal / checkpoint checks (fixed: determinism)
 
 
@@ -66,6 +68,11 @@ class SimulationRun:
         target = sim.target_dt_s
         if target is not None and target > est["dt"]:
             ms = m.mass_scale(target, safety=sim.time_step_safety)
+            if ms["added_fraction"] > MAX_ADDED_MASS_FRACTION:
+                raise ConfigError(
+                    f"simulation.target_dt_s = {target:g} s needs {100 * ms['added_fraction']:.0f} % added "
+                    f"mass (at most {100 * MAX_ADDED_MASS_FRACTION:.0f} %; the stable step is "
+                    f"{est['dt']:.3g} s): lower target_dt_s or leave it unset")
             self.meta["added_mass_fraction"] = float(ms["added_fraction"])
             self.meta["added_mass_by_group"] = {k: float(v) for k, v in ms["by_group"].items()}
             m.set_dt(target)
@@ -93,7 +100,8 @@ class SimulationRun:
                 raise ConfigError(f"--resume: no checkpoint at {self.ckpt_path}; run without --resume")
             state, hist, meta = checkpoint.load(self.ckpt_path)
             if meta.get("inputs_sha256") != self.ctx.inputs_sha256:
-                raise ConfigError("--resume: the checkpoint was made with other inputs; run with --force instead")
+                raise ConfigError(f"--resume: {self.ckpt_path} was made with other inputs (config, materials, mesh "
+                                  "or road changed since); run with --force to start afresh")
             self.meta = meta
             self.hist = {k[5:]: [v] for k, v in hist.items() if k.startswith("roll/")}
             self.pre_hist = {k[4:]: [v] for k, v in hist.items() if k.startswith("pre/")}
