@@ -43,3 +43,14 @@ def test_load_and_stationarity_rows():
     assert off["4. stationarity: drift of the per-revolution Fx standard deviation"][2] == "> 5 % (not stationary)"
     rough = {r[0]: r for r in check_rows(c, {}, {"stationarity": {**st, "fx_mean_drift": 1.9}, "profile": "psd"})}
     assert "judge by the ensemble" in rough["4. stationarity: drift of the per-revolution Fx mean"][2]
+
+
+def test_artificial_energy_check_does_not_apply_to_the_physical_hourglass_form():
+    """With the physical form the hourglass energy is the elements' bending energy: AE/IE is no
+    error measure there, and the row says so instead of failing."""
+    c = {"energy_drift_fraction": 0.001, "artificial_to_internal": 0.4}
+    fb = {r[0]: r for r in check_rows(c, {"hourglass_form": "stiffness"})}
+    ph = {r[0]: r for r in check_rows(c, {"hourglass_form": "physical"})}
+    key = "3. artificial / internal energy"
+    assert fb[key][2] == "> 5 %"
+    assert ph[key][2].startswith("does not apply")

@@ -90,6 +90,7 @@ def _write(f: h5py.File, sr, failed: str | None) -> None:
         f.attrs["n_steps"] = int(sr.model.step_count)
     f.attrs["dt_s"] = dt
     f.attrs["added_mass_fraction"] = float(meta.get("added_mass_fraction", 0.0))
+    f.attrs["hourglass_form"] = sr.cfg.simulation.hourglass_form
     f.attrs["wall_s"] = float(meta.get("wall_s", 0.0))
     f.attrs["meta_json"] = json.dumps(meta, default=float)
     checks = f.create_group("checks")

@@ -59,7 +59,10 @@ def check_rows(c: dict, attrs: dict, res: dict | None = None) -> list[list]:
         f = c["energy_drift_fraction"]
         rows.append(["3. |ETOTAL - ETOTAL(0)| / largest energy", f"{100 * f:.3f} %", "<= 1 %" if f <= 0.01 else "> 1 %"])
         a = c["artificial_to_internal"]
-        rows.append(["3. artificial / internal energy", f"{100 * a:.2f} %", "<= 5 %" if a <= 0.05 else "> 5 %"])
+        physical = attrs.get("hourglass_form") == "physical"
+        rows.append(["3. artificial / internal energy", f"{100 * a:.2f} %",
+                     "does not apply: the physical hourglass form's energy is the elements' bending "
+                     "strain energy" if physical else ("<= 5 %" if a <= 0.05 else "> 5 %")])
     st = (res or {}).get("stationarity") or {}
     if st:
         for key, name in (("fx_mean_drift", "mean"), ("fx_std_drift", "standard deviation")):

@@ -73,6 +73,12 @@ class SimulationCfg(Strict):
     # one-layer mesh, where bending goes through this stiffness, AE grows with kappa (0.5 gave
     # 5 % on the quick-start), so the smaller stable value (issue notes give the study).
     hourglass_coefficient: float = Field(0.25, ge=0, le=1)
+    # "stiffness": Flanagan-Belytschko with hourglass_coefficient (the calibrated construction
+    # and every result quoted so far); "physical": each mode's bending or twist energy from
+    # the material, relaxing with its Prony series (solver/hourglass.py), no coefficient: one
+    # element layer then bends and dissipates as the material does (verify:
+    # physical_hourglass_bending, bending_dissipation)
+    hourglass_form: Literal["stiffness", "physical"] = "stiffness"
     history_interval_s: float = Field(2e-4, gt=0)
     frame_interval_s: float = Field(0.02, gt=0)
     checkpoint_interval_s: float = Field(120.0, gt=0)

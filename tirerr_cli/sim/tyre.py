@@ -146,6 +146,7 @@ class TyreModelFactory:
                 prony_g=r.prony_g, prony_tau=r.prony_tau_s,
                 alpha=self.mats.alpha_per_s if alpha_override is None else alpha_override,
                 beta=self.mats.beta_s, hourglass=sim.hourglass_coefficient,
+                hourglass_form=sim.hourglass_form,
             ))
         return ids
 

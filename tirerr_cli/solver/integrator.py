@@ -30,6 +30,7 @@ from .assembly import (
 from .constitutive import JIT
 from .contact import CP_CD, CP_E, CP_FD, CP_FX, CP_FY, CP_FZ, CP_N, CP_W, contact_forces
 from .hex8 import HP_AE, HP_BULK, HP_DAMP, HP_EL, HP_VD, HP_WPRONY, hex_forces
+from .hourglass import HG_AE, HG_VD, HG_WPRONY, hourglass_forces
 from .loads import amp_eval, pressure_forces
 from .membrane import MP_EL, membrane_forces
 from .rigid import (
@@ -52,10 +53,10 @@ from .rigid import (
     rigid_update,
 )
 
-MODEL_FIELDS = ["conn", "Bj", "V0", "L0", "hB", "khg", "h_lo", "h_hi", "h_mat", "matp", "prony_g", "prony_tau", "mconn", "md", "mw", "mlayer", "lay_k", "lay_cf", "m_lo", "m_hi", "faces", "fp", "famp", "p_lo", "p_hi", "node_ptr", "node_slot", "n_lo", "n_hi", "m", "mphys", "am", "grav", "node_rb", "bc_code", "bc_val", "bc_amp", "bc_group", "load_node", "load_f", "load_amp", "akind", "apar", "aoff", "atab_t", "atab_a", "cnodes", "ckn", "ccn", "ckt", "c_lo", "c_hi", "road_z", "rb_ptr", "rb_nodes", "rb_d", "rb_mass", "rb_mown", "rb_I0", "rb_Iown", "rb_dref", "rb_code", "rb_val", "rb_amp", "qc_body", "qc_mass", "qc_k", "qc_c", "qc_L0", "qc_f0", "qc_w", "qc_fixed", "fpar", "ipar", "probe", "probe_X"]
-STATE_FIELDS = ["x", "v", "H", "S0old", "ut", "fold", "gap", "rb_xc", "rb_vc", "rb_R", "rb_w", "rb_ang", "rb_vref", "rb_out", "qc_z", "qc_v", "qc_out", "scal", "acc", "acc_mat", "en", "slots", "fn", "hp", "mp", "pp", "cp", "rp", "npart", "react", "minJ", "minJ_e", "bad_node", "ctot", "creact"]
+MODEL_FIELDS = ["conn", "Bj", "V0", "L0", "hB", "khg", "hgL", "hg_on", "h_lo", "h_hi", "h_mat", "matp", "prony_g", "prony_tau", "mconn", "md", "mw", "mlayer", "lay_k", "lay_cf", "m_lo", "m_hi", "faces", "fp", "famp", "p_lo", "p_hi", "node_ptr", "node_slot", "n_lo", "n_hi", "m", "mphys", "am", "grav", "node_rb", "bc_code", "bc_val", "bc_amp", "bc_group", "load_node", "load_f", "load_amp", "akind", "apar", "aoff", "atab_t", "atab_a", "cnodes", "ckn", "ccn", "ckt", "c_lo", "c_hi", "road_z", "rb_ptr", "rb_nodes", "rb_d", "rb_mass", "rb_mown", "rb_I0", "rb_Iown", "rb_dref", "rb_code", "rb_val", "rb_amp", "qc_body", "qc_mass", "qc_k", "qc_c", "qc_L0", "qc_f0", "qc_w", "qc_fixed", "fpar", "ipar", "probe", "probe_X"]
+STATE_FIELDS = ["x", "v", "H", "S0old", "hg_d", "hg_H", "hgp", "ut", "fold", "gap", "rb_xc", "rb_vc", "rb_R", "rb_w", "rb_ang", "rb_vref", "rb_out", "qc_z", "qc_v", "qc_out", "scal", "acc", "acc_mat", "en", "slots", "fn", "hp", "mp", "pp", "cp", "rp", "npart", "react", "minJ", "minJ_e", "bad_node", "ctot", "creact"]
 # the part of the state that is serialised (the rest is scratch recomputed every step)
-PERSISTENT = ["x", "v", "H", "S0old", "ut", "fold", "gap", "rb_xc", "rb_vc", "rb_R", "rb_w", "rb_ang", "rb_vref", "rb_out", "qc_z", "qc_v", "qc_out", "scal", "acc", "acc_mat", "en", "ctot", "creact"]
+PERSISTENT = ["x", "v", "H", "S0old", "hg_d", "hg_H", "ut", "fold", "gap", "rb_xc", "rb_vc", "rb_R", "rb_w", "rb_ang", "rb_vref", "rb_out", "qc_z", "qc_v", "qc_out", "scal", "acc", "acc_mat", "en", "ctot", "creact"]
 
 ModelArrays = namedtuple("ModelArrays", MODEL_FIELDS)
 StateArrays = namedtuple("StateArrays", STATE_FIELDS)
@@ -103,6 +104,9 @@ def step(M, S):
     hex_forces(S.x, S.v, M.conn, M.Bj, M.V0, M.L0, M.hB, M.khg, S.H, S.S0old, M.h_lo, M.h_hi,
                M.h_mat, M.matp, M.prony_g, M.prony_tau, dtp, S.slots, S.hp, S.minJ,
                S.minJ_e, True)
+    if M.hgL.shape[0] > 0:  # physical hourglass stabilisation (materials with hg_on)
+        hourglass_forces(S.x, M.conn, M.hB, M.V0, M.hgL, S.hg_d, S.hg_H, M.h_lo, M.h_hi, M.h_mat,
+                         M.hg_on, M.matp, M.prony_g, M.prony_tau, dtp, S.slots, S.hgp, True)
     if M.mconn.shape[0] > 0:
         membrane_forces(S.x, M.mconn, M.md, M.mw, M.mlayer, M.lay_k, M.lay_cf, M.m_lo, M.m_hi,
                         M.ipar[IP_MSLOT0], S.slots, S.mp)
@@ -146,6 +150,14 @@ def step(M, S):
         am[mc, AM_DAMP] += S.hp[c, HP_DAMP]
         am[mc, AM_BULK] += S.hp[c, HP_BULK]
         ae += S.hp[c, HP_AE]
+    if M.hgL.shape[0] > 0:
+        # the physical hourglass: its long-term energy is artificial (state); its Prony branches
+        # work and dissipate with the material's (PHYSICS §1.2), so they reach the loss split
+        for c in range(S.hgp.shape[0]):
+            ae += S.hgp[c, HG_AE]
+            acc[A_WPRONY] += S.hgp[c, HG_WPRONY]
+            acc[A_VD] += S.hgp[c, HG_VD]
+            am[M.h_mat[c], AM_VD] += S.hgp[c, HG_VD]
         if S.minJ[c] < jmin:
             jmin = S.minJ[c]
             jmin_e = S.minJ_e[c]

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numba
 import numpy as np
 
-from . import hex8, membrane, timestep
+from . import hex8, hourglass, membrane, timestep
 from .assembly import N_NP, build_csr, chunks
 from .contact import N_CP
 from .hex8 import (
@@ -80,6 +80,9 @@ class Material:
     alpha: float = 0.0
     beta: float = 0.0
     hourglass: float = 0.1
+    # "stiffness": Flanagan-Belytschko with kappa = `hourglass`; "physical": the bending and
+    # twist energy of the modes, relaxing with the Prony series (hourglass.py; no kappa)
+    hourglass_form: str = "stiffness"
     bulk_q1: float = 0.06
     bulk_q2: float = 1.5
 
@@ -428,8 +431,13 @@ class Model:
             ptau[i, :len(m.prony_tau)] = m.prony_tau
         self._matp, self._pg, self._ptau, self._nt = matp, pg, ptau, nt
         mu_e = matp[mat, M_MU0] if len(mat) else np.zeros(0)
+        self._hg_on = np.array([int(m.hourglass_form == "physical") for m in self.materials] or [0],
+                               dtype=np.int64)
         self._khg = (matp[mat, M_HG] * (8.0 / 3.0) * mu_e * ref["V0"] * ref["gradsq"]
-                     if len(mat) else np.zeros(0))
+                     * (1 - self._hg_on[mat]) if len(mat) else np.zeros(0))
+        # the physical form's reference half-lengths (none stored when no material uses it)
+        self._hgL = (hourglass.half_lengths(X, conn) if len(mat) and self._hg_on[mat].any()
+                     else np.zeros((0, 3)))
         self._h_lo, self._h_hi, self._h_mat = chunks(len(conn), HEX_CHUNK, mat)
         # ---- membranes
         mq, md, mw, mmw, ml, a0 = [], [], [], [], [], []
@@ -671,6 +679,7 @@ class Model:
             "Bj": _f64(self._href["Bj"], (3, 3)), "V0": _f64(self._href["V0"]),
             "L0": _f64(np.cbrt(self._href["V0"])),
             "hB": _f64(self._href["hB"], (4, 3)), "khg": _f64(self._khg),
+            "hgL": _f64(self._hgL, (3,)), "hg_on": _i64(self._hg_on),
             "h_lo": self._h_lo, "h_hi": self._h_hi, "h_mat": self._h_mat, "matp": _f64(self._matp),
             "prony_g": _f64(self._pg), "prony_tau": _f64(self._ptau),
             "mconn": np.ascontiguousarray(self._mconn, dtype=np.int32), "md": _f64(self._md, (4, 4)),
@@ -749,6 +758,9 @@ class Model:
         ng = len(self._bcs)
         st = {
             "x": self._x0.copy(), "v": _f64(v), "H": np.zeros((E, nt, 6)), "S0old": np.zeros((E, 6)),
+            "hg_d": np.zeros((len(self._hgL), hourglass.N_HGC)),
+            "hg_H": np.zeros((len(self._hgL), nt, hourglass.N_HGC)),
+            "hgp": np.zeros((len(self._h_lo), hourglass.N_HGP)),
             "ut": np.zeros((len(MA.cnodes), 3)), "fold": np.zeros((len(MA.cnodes), 3)),
             "gap": np.zeros(len(MA.cnodes)),
             "rb_xc": _f64(self._rb_Xc.copy(), (3,)), "rb_vc": _f64(rb_vc, (3,)),
@@ -904,6 +916,8 @@ class Model:
             self._init_state()
         for k in PERSISTENT:
             dst = getattr(self._ST, k)
+            if k not in state and dst.size == 0:  # a state from before the field existed
+                continue
             src = np.asarray(state[k])
             if src.shape != dst.shape:
                 raise ValueError(f"state field {k}: shape {src.shape} != {dst.shape}")

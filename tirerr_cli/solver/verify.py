@@ -400,12 +400,12 @@ def case_membrane():
 
 
 # ------------------------------------------------------------------------------- case 8
-def _cantilever(nt, kappa=0.1):
-    Lb, h, b = 0.1, 0.01, 0.01
-    nl = 10 * nt
+def _cantilever(nt, kappa=0.1, nl=None, form="stiffness", Lb=0.1, bulk_to_shear=3.0):
+    h, b = 0.01, 0.01
+    nl = 10 * nt if nl is None else nl
     X, conn = box_mesh(nl, 1, nt, Lb, b, h)
-    mat = rubber(C20=0.0, C30=0.0, bulk_to_shear=3.0, hourglass=kappa, bulk_q1=0.0,
-                 bulk_q2=0.0)
+    mat = rubber(C20=0.0, C30=0.0, bulk_to_shear=bulk_to_shear, hourglass=kappa, bulk_q1=0.0,
+                 bulk_q2=0.0, hourglass_form=form)
     mu, K = mat.mu0, mat.K0
     E = 9 * K * mu / (3 * K + mu)
     nu = (3 * K - 2 * mu) / (2 * (3 * K + mu))
@@ -797,6 +797,8 @@ def format_table(rows):
     lines.append(f"{len(rows) - n_fail}/{len(rows)} PASS")
     return "\n".join(lines)
 
+
+from . import verify_bending  # noqa: E402,F401  (registers the one-layer bending cases)
 
 if __name__ == "__main__":
     import sys

@@ -1,0 +1,160 @@
+"""The physical hourglass form (solver/hourglass.py) on single elements, against closed forms:
+pure bending and plate twist of a rectangular element exactly, the forces the gradient of the
+energy, invariance under a rigid rotation, a held bend relaxing with the Prony series, and the
+loss of a Maxwell branch against its closed form."""
+
+import math
+
+import numpy as np
+import pytest
+
+from tirerr_cli.solver import hex8
+from tirerr_cli.solver.hex8 import M_K0, M_MU0, M_SUMG, N_MATPAR, XI
+from tirerr_cli.solver.hourglass import (
+    HG_AE,
+    HG_VD,
+    N_HGC,
+    N_HGP,
+    half_lengths,
+    hourglass_forces,
+    moduli,
+)
+
+MU, K = 1.0e6, 20.0e6
+A, B, C = 0.02, 0.005, 0.0025           # half-lengths: an 8 x 2 x 1 element
+X = XI * np.array([A, B, C])
+CONN = np.arange(8)[None, :]
+REF = hex8.reference_data(X, CONN)
+L = half_lengths(X, CONN)
+V = 8 * A * B * C
+
+
+def _matp(g=()):
+    matp = np.zeros((1, N_MATPAR))
+    matp[0, M_MU0], matp[0, M_K0], matp[0, M_SUMG] = MU, K, sum(g)
+    return matp
+
+
+class Element:
+    """One element driven through hourglass_forces, with its history."""
+
+    def __init__(self, g=(), tau=()):
+        self.g = np.array([g or [0.0]], float)
+        self.tau = np.array([tau or [1.0]], float)
+        self.matp = _matp(g)
+        self.dold = np.zeros((1, N_HGC))
+        self.H = np.zeros((1, self.g.shape[1], N_HGC))
+
+    def __call__(self, x, dt=0.0, update=False):
+        slots = np.zeros((8, 3))
+        part = np.zeros((1, N_HGP))
+        hourglass_forces(np.ascontiguousarray(x), CONN, REF["hB"], REF["V0"], L, self.dold, self.H,
+                         np.array([0]), np.array([1]), np.array([0]), np.array([1]), self.matp,
+                         self.g, self.tau, dt, slots, part, update)
+        return part[0], slots
+
+
+def _rotation(axis, angle):
+    ax = np.asarray(axis, float) / np.linalg.norm(axis)
+    Kx = np.array([[0, -ax[2], ax[1]], [ax[2], 0, -ax[0]], [-ax[1], ax[0], 0]])
+    return np.eye(3) + math.sin(angle) * Kx + (1 - math.cos(angle)) * Kx @ Kx
+
+
+def test_half_lengths_of_a_box():
+    assert L[0] == pytest.approx([A, B, C], rel=1e-12)
+
+
+@pytest.mark.parametrize("axis,thick", [(0, 2), (1, 2), (0, 1)])
+def test_pure_bending_energy_is_exact(axis, thick):
+    """u_axis = k x_axis x_thick, with its free Poisson companion u_other = -nu k x_other x_thick:
+    the element's energy is E k^2 V h^2 / 6 (h the half-length through which it bends), the
+    beam's exact pure-bending energy (no kappa, any aspect ratio)."""
+    E, nu, _ = moduli(MU, K)
+    other = 3 - axis - thick
+    k = 0.2
+    u = np.zeros_like(X)
+    u[:, axis] = k * X[:, axis] * X[:, thick]
+    u[:, other] = -nu * k * X[:, other] * X[:, thick]
+    part, _ = Element()(X + u)
+    h = (A, B, C)[thick]
+    assert part[HG_AE] == pytest.approx(E * k ** 2 * V * h ** 2 / 6, rel=1e-10)
+
+
+def test_plate_bending_with_the_lateral_strain_held_is_the_plate_modulus():
+    """Cylindrical bending (lateral strain held at zero): E/(1-nu^2), the plate's stiffness."""
+    _, _, Ep = moduli(MU, K)
+    k = 0.2
+    u = np.zeros_like(X)
+    u[:, 0] = k * X[:, 0] * X[:, 2]
+    part, _ = Element()(X + u)
+    assert part[HG_AE] == pytest.approx(Ep * k ** 2 * V * C ** 2 / 6, rel=1e-10)
+
+
+def test_plate_twist_energy_is_exact():
+    """w = k x y with u = -k y z, v = -k x z: no transverse shear, gamma_xy = -2 k z:
+    energy mu (2k)^2 V c^2 / 6."""
+    k = 0.05
+    u = np.zeros_like(X)
+    u[:, 2] = k * X[:, 0] * X[:, 1]
+    u[:, 0] = -k * X[:, 1] * X[:, 2]
+    u[:, 1] = -k * X[:, 0] * X[:, 2]
+    part, _ = Element()(X + u)
+    assert part[HG_AE] == pytest.approx(0.5 * MU * (2 * k) ** 2 * V * C ** 2 / 3, rel=1e-10)
+
+
+def test_linear_fields_carry_no_hourglass_energy():
+    F = np.array([[1.1, 0.05, -0.02], [0.03, 0.95, 0.04], [-0.01, 0.02, 1.02]])
+    part, slots = Element()(X @ F.T + 0.3)
+    assert abs(part[HG_AE]) < 1e-12 * MU * V and np.abs(slots).max() < 1e-9
+
+
+def test_forces_are_the_energy_gradient_and_rotate_with_the_element():
+    """Small deformation: the nodal forces are -dW/dx (central differences; the corotated
+    frame's own variation is of second order), and a rigid rotation leaves the energy and
+    rotates the forces."""
+    rng = np.random.default_rng(0)
+    x = X + 2e-3 * C * rng.standard_normal(X.shape)
+    el = Element()
+    part, f = el(x)
+    h = 1e-9
+    g = np.zeros_like(x)
+    for n in range(8):
+        for k in range(3):
+            xp, xm = x.copy(), x.copy()
+            xp[n, k] += h
+            xm[n, k] -= h
+            g[n, k] = (el(xp)[0][HG_AE] - el(xm)[0][HG_AE]) / (2 * h)
+    assert np.abs(f + g).max() < 1e-3 * np.abs(g).max()
+    R = _rotation((1, 2, 3), 0.9)
+    part_r, f_r = el(x @ R.T + np.array([0.1, -0.2, 0.3]))
+    assert part_r[HG_AE] == pytest.approx(part[HG_AE], rel=1e-10)
+    assert np.abs(f_r - f @ R.T).max() < 1e-10 * np.abs(f).max()
+    assert np.abs(f.sum(axis=0)).max() < 1e-12 * np.abs(f).max()   # self-equilibrated
+
+
+def test_held_bend_relaxes_with_the_prony_series_and_dissipates_what_it_loses():
+    """A bend applied in one step and held: the hourglass forces follow
+    g(t) = 1 - sum g_i (1 - exp(-t/tau_i)) (the exact recursion), and the branch work that
+    was put in is dissipated: dissipated + still stored = work done, per branch in closed form."""
+    g, tau = (0.3, 0.2), (2e-3, 1e-2)
+    el = Element(g, tau)
+    E, nu, _ = moduli(MU, K)
+    k = 0.1
+    u = np.zeros_like(X)
+    u[:, 0] = k * X[:, 0] * X[:, 2]
+    u[:, 1] = -nu * k * X[:, 1] * X[:, 2]
+    part0, f0 = el(X + u, dt=0.0, update=True)    # the step: branches load instantly
+    assert np.abs(f0).max() > 0
+    dt, n = 1e-4, 300
+    vd = part0[HG_VD]
+    for _ in range(n):
+        part, f = el(X + u, dt=dt, update=True)
+        vd += part[HG_VD]
+    t = n * dt
+    rel = 1 - sum(gi * (1 - math.exp(-t / ti)) for gi, ti in zip(g, tau))
+    ratio = np.abs(f).max() / np.abs(f0).max()
+    assert ratio == pytest.approx(rel, rel=1e-9)
+    # energy of branch i: 1/2 g_i W0-force product; held: all but exp(-2t/tau) of it dissipated
+    w_inst = E * k ** 2 * V * C ** 2 / 6                   # instantaneous stored energy
+    lost = sum(gi * w_inst * (1 - math.exp(-2 * t / ti)) for gi, ti in zip(g, tau))
+    assert vd == pytest.approx(lost, rel=2e-3)             # midpoint rule, dt / tau = 0.05
