@@ -9,7 +9,7 @@ SURFACES ?= smooth_runway rough_runway
 SWEEP_BASE ?= configs/quickstart.yaml
 PYTEST_ARGS ?=
 
-.PHONY: test test-fast run bench lint clean verify sweep paper paper-quick paper-flat cleats install
+.PHONY: test test-fast run bench lint clean verify sweep paper paper-quick paper-flat cleats characterize install
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -59,6 +59,10 @@ $(SWEEP_POINTS): sweep-%: $(STAMP)
 ## make paper: the paper's whole study into one sweep report (5 road seeds per point: ensemble.csv)
 paper: $(STAMP)
 	$(BIN)/tirerr sweep configs/sweeps/paper.yaml
+
+## make characterize: the paper tyre's mass, inertia, stiffness, modes and flat-road loss beside PHYSICS §6
+characterize: $(STAMP)
+	$(BIN)/tirerr run configs/paper/characterize.yaml
 
 ## make paper-quick: the same grid and seeds on the quick-start mesh (about an hour on 2 cores)
 paper-quick: $(STAMP)

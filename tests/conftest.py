@@ -14,11 +14,11 @@ def tiny_chain(tmp_path_factory):
     """(cfg, run_dir) after `tirerr run configs/tiny.yaml` (every stage and the report)."""
     from tirerr_cli.config import load_config
     from tirerr_cli.report.html import build_report
-    from tirerr_cli.stages import STAGES, execute
+    from tirerr_cli.stages import execute, pipeline
 
     run = tmp_path_factory.mktemp("tiny")
     cfg = load_config(ROOT / "configs" / "tiny.yaml", TINY_SETS)
-    for st in STAGES:
+    for st in pipeline(cfg):
         execute(st, cfg, run)
     build_report(cfg, run)
     return cfg, run

@@ -127,6 +127,7 @@ PRODUCERS = {
     "sim.h5": "simulate",
     "results.h5": "postprocess",
     "results.json": "postprocess",
+    "characterize.h5": "characterize",
 }
 REQUIRED = {
     "materials.h5": ("rubbers",),
@@ -135,6 +136,7 @@ REQUIRED = {
     "road.h5": ("profile/x_m", "profile/z_m", "@flat_length_m", "@transition_length_m", "@calc_start_m"),
     "sim.h5": ("history/time_s", "history/x_m", "history/spindle_fx_n", "history/energy"),
     "results.h5": ("@crr_effective",),
+    "characterize.h5": ("modal", "load_deflection", "@characterize_json"),
 }
 HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
 

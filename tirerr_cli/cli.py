@@ -14,7 +14,7 @@ from rich.logging import RichHandler
 from rich.markup import escape
 
 from .config import Config, ConfigError, load_config
-from .stages import BY_NAME, STAGES, execute, run_dir_for
+from .stages import BY_NAME, STAGES, execute, pipeline, run_dir_for
 
 app = typer.Typer(
     add_completion=False,
@@ -143,7 +143,7 @@ def run_cmd(
     def body():
         cfg, run_dir = _load(config, set_, out, verbose)
         t0 = time.perf_counter()
-        for stage in STAGES:
+        for stage in pipeline(cfg):
             execute(stage, cfg, run_dir, force=force, skip_unchanged=True)
         from .report.html import build_report
 

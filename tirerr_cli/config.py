@@ -18,7 +18,7 @@ from .materials.schema import MaterialsCfg
 from .mesh.schema import TyreCfg
 from .road.schema import RoadCfg
 from .schema_base import Strict, is_path_key
-from .sim.schema import ContactCfg, SimulationCfg, VehicleCfg
+from .sim.schema import CharacterizationCfg, ContactCfg, SimulationCfg, VehicleCfg
 
 MIN_SAMPLES_PER_REV = 64
 
@@ -36,6 +36,9 @@ class Config(Strict):
     road: RoadCfg = RoadCfg()
     contact: ContactCfg = ContactCfg()
     simulation: SimulationCfg = SimulationCfg()
+    # `tirerr run` runs the characterize stage when true (the paper configs)
+    characterize: bool = False
+    characterization: CharacterizationCfg = CharacterizationCfg()
 
     @model_validator(mode="after")
     def _history_resolves_a_revolution(self) -> Config:

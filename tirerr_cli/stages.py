@@ -33,6 +33,20 @@ STAGES: tuple[Stage, ...] = (
     Stage("fit-materials", "materials.h5", ("materials",), (), ".materials.stage"),
     Stage("build-mesh", "mesh.h5", ("tyre.size", "tyre.rim_width_in", "tyre.mesh"), ("materials.h5",), ".mesh.stage"),
     Stage(
+        "characterize",
+        "characterize.h5",
+        # the tyre's own properties: not the run's speed or road surface, only what the
+        # static steps, the impulse and the flat-road runs read
+        ("tyre.inflation_kpa", "vehicle.wheel_load_n", "vehicle.chassis_mass_kg",
+         "vehicle.gravity_m_s2", "vehicle.suspension", "vehicle.rim_mass_kg",
+         "vehicle.rim_inertia_kg_m2", "contact", "simulation", "road.spacing_mm",
+         "road.flat_length_m", "road.flat_time_s", "road.transition_length_m",
+         "road.transition_revolutions", "road.calc_revolutions", "road.run_out_m",
+         "characterization"),
+        ("materials.h5", "mesh.h5"),
+        ".sim.characterize",
+    ),
+    Stage(
         "gen-road",
         "road.h5",
         ("road", "vehicle.speed_kmh", "tyre.size"),
@@ -49,6 +63,11 @@ STAGES: tuple[Stage, ...] = (
     Stage("postprocess", "results.h5", ("vehicle",), ("sim.h5", "road.h5", "mesh.h5"), ".post.stage"),
 )
 BY_NAME = {s.name: s for s in STAGES}
+
+
+def pipeline(cfg: Config) -> list[Stage]:
+    """The stages `tirerr run` chains: characterize only when the config asks for it."""
+    return [s for s in STAGES if s.name != "characterize" or cfg.characterize]
 
 
 @dataclass

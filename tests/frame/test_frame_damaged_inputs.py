@@ -20,6 +20,7 @@ TINY = str(ROOT / "configs" / "tiny.yaml")
 
 READS = {
     "build-mesh": ("materials.h5",),
+    "characterize": ("materials.h5", "mesh.h5"),
     "simulate": ("materials.h5", "mesh.h5", "road.h5"),
     "postprocess": ("sim.h5", "road.h5", "mesh.h5"),
     "report": ("materials.h5", "mesh.h5", "road.h5", "sim.h5", "results.h5", "results.json"),

@@ -108,12 +108,12 @@ def test_zero_lengths_one_revolution_and_the_shortest_settling_run_to_the_end(tm
     tiny tyre. (No flat length and no transition either, accepted before, blew up in the load
     step: the road rose into the standing tyre; gen-road now refuses it, tested below.)"""
     from tirerr_cli.report.html import build_report
-    from tirerr_cli.stages import STAGES, execute
+    from tirerr_cli.stages import execute, pipeline
 
     cfg = load_config(ROOT / "configs" / "tiny.yaml", [
         "road.flat_length_m=0", "road.run_out_m=0", "road.calc_revolutions=1",
         "simulation.settle_time_s=0.05"])
-    for st in STAGES:
+    for st in pipeline(cfg):
         execute(st, cfg, tmp_path)
     page = build_report(cfg, tmp_path).read_text()
     import json

@@ -54,10 +54,32 @@ def test_cli_writes_contract_datasets(run_dir):
     assert (run_dir / "mesh.xdmf").is_file()
 
 
+def test_tread_void_ratio_takes_the_grooves_out_of_the_tread():
+    """The smeared pattern: the tread component's density scales by 1 - void x (tread_mm - 2) /
+    tread_mm, the other components keep theirs, and the default pattern (void 0.30) brings the
+    235/60 R18 into the 10-13 kg of real tyres (PHYSICS §6)."""
+    from tirerr_cli.mesh.schema import smeared_void_fraction
+
+    cfg = load_config_default()
+    rub, rein = densities()
+    cfg.tyre.mesh.construction.tread_void_ratio = 0.0
+    solid = stage.build(cfg, rub, rein)
+    cfg.tyre.mesh.construction.tread_void_ratio = 0.3
+    grooved = stage.build(cfg, rub, rein)
+    f = smeared_void_fraction(0.3, cfg.tyre.mesh.construction.tread_mm)
+    assert f == pytest.approx(0.3 * 8 / 10)
+    t0, t1 = solid["components"]["tread"], grooved["components"]["tread"]
+    assert t1["density_kg_m3"] == pytest.approx(t0["density_kg_m3"] * (1 - f), rel=1e-12)
+    assert t1["mass_kg"] == pytest.approx(t0["mass_kg"] * (1 - f), rel=1e-12)
+    for name in ("sidewall", "apex", "inner_liner", "bead"):
+        assert grooved["components"][name]["mass_kg"] == pytest.approx(solid["components"][name]["mass_kg"])
+    # the whole tyre loses the grooves' rubber and nothing else
+    assert solid["mass_kg"] - grooved["mass_kg"] == pytest.approx(t0["mass_kg"] - t1["mass_kg"], rel=1e-9)
+
+
 def test_mass_plausible_and_mesh_independent():
-    """235/60 R18: 10-13 kg for the real tyre (PHYSICS §6); this slick-tread model (no grooves,
-    ~25 % of the tread volume on a real tyre) is allowed up to 16 kg. The mass must not depend
-    on the mesh density beyond a few %."""
+    """235/60 R18: 10-13 kg for the real tyre (PHYSICS §6); the slick model (tread_void_ratio 0)
+    is allowed up to 16 kg. The mass must not depend on the mesh density beyond a few %."""
     cfg = load_config_default()
     rub, rein = densities()
     coarse = stage.build(cfg, rub, rein)

@@ -47,3 +47,25 @@ def test_a_load_the_masses_cannot_give_is_refused(tiny_chain):
     fac, _ = _factory(run, ["vehicle.wheel_load_n=200"])  # rim 118 N + tyre > 200 N
     with pytest.raises(ConfigError, match="no chassis mass can give it"):
         fac.load()
+
+
+def test_the_smeared_tread_pattern_reaches_the_solver(tiny_chain):
+    """mesh.h5's tread void fraction scales the tread's density (in the mesh) and its moduli (in
+    the solver) by 1 - f; the other compounds run as fitted."""
+    from tirerr_cli.mesh.schema import smeared_void_fraction
+
+    cfg, run = tiny_chain
+    fac, _ = _factory(run, [])
+    model = fac.build(PhaseSpec("load", None, "loaded", True))
+    mats = load_materials(run / "materials.h5")
+    c = cfg.tyre.mesh.construction
+    f = smeared_void_fraction(c.tread_void_ratio, c.tread_mm)
+    assert f > 0.2 and fac.mesh.attrs["tread_void_fraction"] == pytest.approx(f)
+    for mid, comp in enumerate(fac.material_components):
+        m, r = model.materials[mid], mats.rubbers[comp if comp in mats.rubbers else "apex"]
+        if comp == "tread":
+            assert m.C10 == pytest.approx((1 - f) * r.C10_pa, rel=1e-12)
+            assert m.K0 == pytest.approx((1 - f) * 2 / r.D1_per_pa, rel=1e-12)
+            assert m.density == pytest.approx((1 - f) * r.density_kg_m3, rel=1e-12)
+        elif comp in ("sidewall", "apex", "inner_liner"):
+            assert m.C10 == pytest.approx(r.C10_pa, rel=1e-12)

@@ -30,6 +30,14 @@ APEX_HEIGHT_RATIO = 0.35
 TURN_UP_HEIGHT_RATIO = 0.5
 
 
+UNDERTREAD_MM = 2.0  # rubber left under the grooves (a new summer tyre: 1.5-2.5 mm)
+
+
+def smeared_void_fraction(void_ratio: float, tread_mm: float) -> float:
+    """The volume fraction of the tread component that the smeared grooves remove."""
+    return void_ratio * max(tread_mm - UNDERTREAD_MM, 0.0) / tread_mm
+
+
 class ConstructionCfg(Strict):
     """Component thicknesses (mm) and positions of a passenger radial (PHYSICS §2).
 
@@ -48,6 +56,11 @@ class ConstructionCfg(Strict):
 
     # crown (outer surface to the innermost cord layer)
     tread_mm: float = Field(10.0, ge=3, le=40)  # tread + undertread above the cap ply, at the crown centre
+    # groove area / contact area of the tread pattern (a summer pattern: 0.25-0.35). The grooves
+    # are smeared: they reach UNDERTREAD_MM above the cap ply, so the tread component loses the
+    # volume fraction void x (tread_mm - UNDERTREAD_MM) / tread_mm of its rubber: its density and
+    # its moduli (ribs in parallel carry load over 1 - void of the area) scale by 1 - that
+    tread_void_ratio: float = Field(0.30, ge=0.0, le=0.6)
     tread_width_ratio: float = Field(0.75, ge=0.5, le=0.95)  # tread (contact) width / section width
     crown_radius_ratio: float = Field(8.0, ge=1.0, le=50)  # tread crown radius / section width
     tread_wing_mm: float = Field(30.0, ge=5, le=100)  # tread wing around the shoulder, along the carcass past the cap edge

@@ -30,6 +30,7 @@ from ..config import Config, ConfigError
 from .mass import bead_density, component_table, membrane_table, steel_fraction
 from .quality import hex_quality, hex_volumes, quad_areas
 from .revolve import Mesh3D, revolve
+from .schema import smeared_void_fraction
 from .section import Section, SectionError, build_section
 from .size import parse_size
 
@@ -107,6 +108,11 @@ def cord_angles(cfg: Config, reinf: dict, layers) -> dict[str, float]:
     return out
 
 
+def tread_void_fraction(cfg: Config) -> float:
+    c = cfg.tyre.mesh.construction
+    return smeared_void_fraction(c.tread_void_ratio, c.tread_mm)
+
+
 def densities(cfg: Config, section: Section, mesh: Mesh3D, rubbers: dict, reinf: dict) -> tuple[dict, dict]:
     """Per-component density (kg/m^3) and per-layer areal density (kg/m^2)."""
     used = {section.names[k] for k in np.unique(section.component)}
@@ -118,6 +124,8 @@ def densities(cfg: Config, section: Section, mesh: Mesh3D, rubbers: dict, reinf:
                 f"component); materials.h5 has {sorted(rubbers) or 'none'}"
             )
         rho[name] = rubbers[name]
+    if "tread" in rho:  # the smeared tread pattern (ConstructionCfg.tread_void_ratio)
+        rho["tread"] *= 1.0 - tread_void_fraction(cfg)
     if "bead" in used:
         b = reinf.get("bead")
         if not b or not {"cord_area_mm2", "spacing_mm", "density_kg_m3"} <= set(b):
@@ -183,6 +191,8 @@ def write(f: h5py.File, b: dict, cfg: Config) -> None:
     f.create_dataset("hex", data=m.hex.astype(np.int64))
     d = f.create_dataset("hex_component", data=m.hex_component.astype(np.int32))
     d.attrs["names"] = names
+    f.attrs["tread_void_ratio"] = float(cfg.tyre.mesh.construction.tread_void_ratio)
+    f.attrs["tread_void_fraction"] = tread_void_fraction(cfg)
     d = f.create_dataset("component_density_kg_m3", data=np.array([b["rho"].get(n, np.nan) for n in names]))
     d.attrs["names"] = names
     g = f.create_group("membranes")

@@ -29,6 +29,7 @@ log = logging.getLogger("tirerr")
 SECTION_MODULES = (
     ".materials.report",
     ".mesh.report",
+    ".sim.characterize_report",
     ".road.report",
     ".sim.report",
     ".post.report",
@@ -36,6 +37,7 @@ SECTION_MODULES = (
 )
 # the artefact each section reads (a damaged one is named in the exit-2 message)
 SECTION_ARTEFACT = {".materials.report": "materials.h5", ".mesh.report": "mesh.h5",
+                    ".sim.characterize_report": "characterize.h5",
                     ".road.report": "road.h5", ".sim.report": "sim.h5", ".post.report": "results.h5"}
 
 

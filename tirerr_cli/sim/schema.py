@@ -89,3 +89,21 @@ class SimulationCfg(Strict):
     # overshoot can crush the tread (settle_time_s 0 blew up on the tiny tyre in the range walk)
     settle_time_s: float = Field(0.12, ge=0.05)
     energy_error_limit: float = Field(0.05, gt=0, le=10)
+
+
+class CharacterizationCfg(Strict):
+    """What `tirerr characterize` measures (PHYSICS §6): load-deflection at these fractions of
+    the wheel load, a rim-fixed impulse response of this length, and free rolling on a flat
+    road at these speeds (each a full simulate + postprocess: the stage's main cost)."""
+
+    load_factors: tuple[float, ...] = (0.5, 1.0, 1.5)
+    modal_duration_s: float = Field(0.3, ge=0.05, le=5.0)
+    flat_speeds_kmh: tuple[float, ...] = (30.0, 60.0, 90.0)
+
+    @model_validator(mode="after")
+    def _ranges(self) -> CharacterizationCfg:
+        if not self.load_factors or not all(0 < k <= 3 for k in self.load_factors):
+            raise ValueError("load_factors: one or more fractions of the wheel load, each > 0 and <= 3")
+        if not all(1 <= v <= 300 for v in self.flat_speeds_kmh):
+            raise ValueError("flat_speeds_kmh: speeds in km/h, each >= 1 and <= 300 (or [] for none)")
+        return self

@@ -139,10 +139,13 @@ class TyreModelFactory:
             rname = rubber_for(cname, self.mats)
             r = self.mats.rubbers[rname]
             rho = r.density_kg_m3
-            if cname == "bead" and dens is not None:
-                rho = float(np.asarray(dens)[ci])
+            if dens is not None and np.isfinite(np.asarray(dens)[ci]):
+                rho = float(np.asarray(dens)[ci])   # the mesh's: bead steel, tread grooves
+            # the smeared tread pattern: ribs in parallel carry load over (1 - void) of the area
+            keep = 1.0 - float(self.mesh.attrs.get("tread_void_fraction", 0.0)) if cname == "tread" else 1.0
             ids[ci] = model.add_material(Material(
-                density=rho, C10=r.C10_pa, C20=r.C20_pa, C30=r.C30_pa, D1=r.D1_per_pa,
+                density=rho, C10=keep * r.C10_pa, C20=keep * r.C20_pa, C30=keep * r.C30_pa,
+                D1=r.D1_per_pa / keep,
                 prony_g=r.prony_g, prony_tau=r.prony_tau_s,
                 alpha=self.mats.alpha_per_s if alpha_override is None else alpha_override,
                 beta=self.mats.beta_s, hourglass=sim.hourglass_coefficient,

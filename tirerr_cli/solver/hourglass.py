@@ -185,6 +185,10 @@ def hourglass_forces(x, conn, hB, V0, L, dold, Hh, chunk_lo, chunk_hi, chunk_mat
         q = np.empty(N_HGC)
         mid = np.empty(N_HGC)
         hs_old = np.empty(N_HGC)
+        Qx = np.empty(4)
+        Qy = np.empty(4)
+        Qz = np.empty(4)
+        U = np.empty(9)
         ae = 0.0
         w_pr = 0.0
         vd = 0.0
@@ -258,9 +262,6 @@ def hourglass_forces(x, conn, hB, V0, L, dold, Hh, chunk_lo, chunk_hi, chunk_mat
                     dold[e, k] = d[k]
             # back to global generalised forces Q_alpha / 8, scattered like hex8's hourglass part
             base = 8 * e
-            Qx = np.empty(4)
-            Qy = np.empty(4)
-            Qz = np.empty(4)
             for al in range(4):
                 l1 = q[3 * al]
                 l2 = q[3 * al + 1]
@@ -268,7 +269,8 @@ def hourglass_forces(x, conn, hB, V0, L, dold, Hh, chunk_lo, chunk_hi, chunk_mat
                 Qx[al] = 0.125 * (l1 * e1x + l2 * e2x + l3 * e3x)
                 Qy[al] = 0.125 * (l1 * e1y + l2 * e2y + l3 * e3y)
                 Qz[al] = 0.125 * (l1 * e1z + l2 * e2z + l3 * e3z)
-            U = np.zeros(9)
+            for j in range(9):
+                U[j] = 0.0
             for al in range(4):
                 for j in range(3):
                     hj = hB[e, al, j]

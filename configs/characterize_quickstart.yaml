@@ -1,0 +1,6 @@
+# The quick-start tyre's own properties beside the published bands (PHYSICS §6), about 20 min
+# on 2 cores: `tirerr run configs/characterize_quickstart.yaml`.
+extends: quickstart.yaml
+name: quickstart_tyre
+characterize: true
+road: {profile: flat}

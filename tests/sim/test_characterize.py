@@ -1,0 +1,125 @@
+"""tirerr characterize: the modal analysis against synthetic signals of known frequency and
+damping; the load-deflection slope; and the stage on the tiny tyre against independent
+calculations (the continuum spin inertia by Gauss quadrature of mesh.h5, the static
+deflection of the simulate stage's own load step)."""
+
+import json
+import math
+import shutil
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from tirerr_cli.sim.characterize import fit_decay, spectral_peak, vertical_stiffness
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _decay(f=70.0, z=0.04, T=0.3, dt=2e-4, phase=0.3):
+    t = np.arange(0, T, dt)
+    w = 2 * np.pi * f
+    return t, 1e-4 * np.exp(-z * w * t) * np.sin(w * math.sqrt(1 - z * z) * t + phase) + 2e-5
+
+
+def test_decay_fit_recovers_frequency_and_damping():
+    t, y = _decay()
+    f_pk, z_hp = spectral_peak(t, y)
+    assert f_pk == pytest.approx(70.0, rel=0.03)
+    f, z = fit_decay(t, y, f_pk)
+    assert f == pytest.approx(70.0, rel=1e-4) and z == pytest.approx(0.04, rel=1e-3)
+    # a second mode far away does not move the fitted one much when the first dominates
+    t2, y2 = _decay(f=70.0, z=0.04)
+    y2 = y2 + 1e-5 * np.sin(2 * np.pi * 190 * t2)
+    f2, z2 = fit_decay(t2, y2, spectral_peak(t2, y2)[0])
+    assert f2 == pytest.approx(70.0, rel=0.01) and z2 == pytest.approx(0.04, rel=0.1)
+
+
+def test_half_power_damping_of_a_long_record():
+    t, y = _decay(f=50.0, z=0.05, T=2.0)
+    f, z = spectral_peak(t, y)
+    assert f == pytest.approx(50.0, rel=0.02) and z == pytest.approx(0.05, rel=0.25)
+
+
+def test_vertical_stiffness_is_the_slope_through_the_loads_around_w():
+    rows = [{"load_factor": k, "road_load_n": 3000 * k, "deflection_m": d}
+            for k, d in ((0.5, 0.007), (1.0, 0.0145), (1.5, 0.0215))]
+    tan, sec = vertical_stiffness(rows, 3000.0)
+    assert tan == pytest.approx(3000.0 / (0.0215 - 0.007))
+    assert sec == pytest.approx(3000.0 / 0.0145)
+
+
+def _continuum_spin_inertia(mesh_h5):
+    """int rho r^2 dV over the hexes (2x2x2 Gauss) + sum of membrane areal mass x r^2 (centroid):
+    independent of the solver's lumping."""
+    from tirerr_cli.solver.hex8 import XI, _shape
+
+    with h5py.File(mesh_h5) as f:
+        X = f["nodes_m"][()]
+        hexes = f["hex"][()]
+        comp = f["hex_component"][()]
+        rho = f["component_density_kg_m3"][()]
+        mem = {k: f["membranes"][k][()] for k in f["membranes"] if not k.endswith("_direction")
+               and f["membranes"][k].ndim == 2}
+        areal = {k: float(f["membranes"][k].attrs.get("areal_density_kg_m2", np.nan)) for k in mem}
+    g = 1 / math.sqrt(3)
+    total_m, total_i = 0.0, 0.0
+    Xe = X[hexes]
+    for s in XI:
+        N, dN = _shape(*(g * s))
+        J = np.einsum("eai,aj->eij", Xe, dN)
+        dV = np.linalg.det(J)
+        p = np.einsum("a,eai->ei", N, Xe)
+        r2 = p[:, 0] ** 2 + p[:, 2] ** 2
+        total_m += float(np.sum(rho[comp] * dV))
+        total_i += float(np.sum(rho[comp] * dV * r2))
+    return total_m, total_i, mem, areal
+
+
+@pytest.mark.slow
+def test_characterize_on_the_tiny_tyre(tiny_chain, tmp_path):
+    from typer.testing import CliRunner
+
+    from tests.conftest import TINY_SETS
+    from tirerr_cli.cli import app
+
+    cfg, run = tiny_chain
+    d = tmp_path / "run"
+    d.mkdir()
+    for n in ("materials.h5", "mesh.h5"):
+        shutil.copyfile(run / n, d / n)
+    sets = [a for s in TINY_SETS + ["characterization.flat_speeds_kmh=[]",
+                                    "characterization.modal_duration_s=0.15"] for a in ("--set", s)]
+    res = CliRunner().invoke(app, ["characterize", str(ROOT / "configs" / "tiny.yaml"), "--out", str(d), *sets])
+    assert res.exit_code == 0, res.output
+    out = json.loads((d / "characterize.json").read_text())
+    for key in ("vertical_stiffness_n_per_m", "static_deflection_m", "contact_length_m", "contact_width_m",
+                "tyre_mass_kg", "tyre_spin_inertia_kg_m2", "assembly_spin_inertia_kg_m2", "modes",
+                "flat_crr_tyre_loss"):
+        assert key in out, key
+    with h5py.File(run / "mesh.h5") as f:
+        mesh_mass = float(f.attrs["mass_kg"])
+    assert out["tyre_mass_kg"] == pytest.approx(mesh_mass, rel=1e-9)
+    # the continuum inertia of the rubber (hexes), plus the cords' share by their mass at the
+    # belt radius bound: the lumped value lies within 3 % of it
+    m_hex, i_hex, _, _ = _continuum_spin_inertia(run / "mesh.h5")
+    r_out = 0.5 * float(h5py.File(run / "mesh.h5").attrs["outer_diameter_m"])
+    i_lo = i_hex
+    i_hi = i_hex + (mesh_mass - m_hex) * r_out ** 2
+    assert i_lo * 0.97 < out["tyre_spin_inertia_kg_m2"] < i_hi * 1.03
+    assert out["assembly_spin_inertia_kg_m2"] == pytest.approx(
+        out["tyre_spin_inertia_kg_m2"] + cfg.vehicle.rim_inertia_kg_m2)
+    # the deflection at W is the simulate stage's static deflection of the same tyre and load
+    with h5py.File(run / "sim.h5") as f:
+        checks = dict(f["checks"].attrs)
+    assert out["static_deflection_m"] == pytest.approx(checks["static_deflection_m"], rel=0.02)
+    ld = out["load_deflection"]
+    assert [r["load_factor"] for r in ld] == [0.5, 1.0, 1.5]
+    assert all(abs(r["road_load_n"] / r["load_n"] - 1) < 0.01 for r in ld)
+    assert ld[0]["deflection_m"] < ld[1]["deflection_m"] < ld[2]["deflection_m"]
+    names = {m["name"] for m in out["modes"]}
+    assert {"fore_aft", "wind_up", "vertical"} <= names
+    for m in out["modes"]:
+        assert 10 < m["frequency_hz"] < 400 and 0 <= m["damping_ratio"] < 1
+    assert out["flat_crr_tyre_loss"] == {}

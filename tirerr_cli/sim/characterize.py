@@ -1,0 +1,315 @@
+"""characterize: the tyre's own properties beside published references (issue: the tyre
+validated; PHYSICS §6). RUN/materials.h5 + mesh.h5 -> RUN/characterize.h5 and
+RUN/characterize.json; its sub-runs (a flat road per speed) live in RUN/characterize/.
+
+* mass of the tyre and its spin inertia about the axle, from the masses the solver lumps on
+  the nodes (the rim's from the config);
+* load-deflection at the configured fractions of the wheel load (default 0.5, 1, 1.5 W): the
+  simulate stage's inflation and static load step on a flat road, the rim lowered until the
+  road carries each load; deflection, contact length and width (tread nodes touching), and
+  the vertical stiffness as the slope of load against deflection through the loads around W
+  (a tangent, as tyre property files give it) beside the secant W / deflection;
+* modal tests, rim fixed, inflated, not in contact: one impulse (a uniform velocity of the
+  tread band, the belt package and the tread, forward, downward and about the axle at once)
+  and the band's mean fore-aft and vertical displacement and its rotation about the axle
+  after it: each signal's dominant frequency (FFT, refined by a fit of a decaying sine, which
+  gives the damping ratio; the half-power width of the spectrum beside it);
+* the tyre rolling free on a flat road at each configured speed (default 30, 60, 90 km/h): the
+  tyre-only loss CRR (crr_tyre_loss, PHYSICS §5.4) and, from the rim's spin rate over the
+  calculation revolutions, the wheel's rotational mode in contact (spectral peak and half-power
+  damping).
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+import shutil
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+
+from ..artefacts import stored_inputs_sha256, write_json
+from ..config import validate
+from .tyre import PhaseSpec
+
+log = logging.getLogger("tirerr")
+
+MODAL_SAMPLE_S = 2e-4          # 5 kHz: the modes of interest lie below 200 Hz
+IMPULSE_M_S = 0.02             # the band's initial velocity: small enough to stay linear
+BAND_FRACTION = 0.25           # the tread band: nodes in the outer quarter of the section height
+MODE_BAND_HZ = (10.0, 400.0)
+
+
+def _cfg_with(cfg, **dotted):
+    data = cfg.model_dump(mode="json")
+    for key, val in dotted.items():
+        node = data
+        parts = key.split("__")
+        for p in parts[:-1]:
+            node = node[p]
+        node[parts[-1]] = val
+    return validate(data)
+
+
+def _flat_cfg(cfg, speed_kmh: float | None = None):
+    """The run's config on a flat road (the sub-runs' road: the main road's lengths rules)."""
+    kw = dict(road__profile="flat", road__surface="smooth_runway", road__seed=1)
+    if speed_kmh is not None:
+        kw["vehicle__speed_kmh"] = float(speed_kmh)
+    return _cfg_with(cfg, **kw)
+
+
+def _share_upstream(src: Path, dst: Path) -> None:
+    """materials.h5 and mesh.h5 into a sub-run folder (copied only when they differ: the copy
+    keeps the stamp, so the sub-run's stages see the same inputs hash)."""
+    dst.mkdir(parents=True, exist_ok=True)
+    for name in ("materials.h5", "mesh.h5"):
+        if stored_inputs_sha256(dst / name) != stored_inputs_sha256(src / name):
+            shutil.copyfile(src / name, dst / name)
+
+
+def spin_inertia(model) -> tuple[float, float]:
+    """(mass, spin inertia about the axle y) of the tyre as the solver lumps it on the nodes (the
+    rim body's own mass and inertia are the config's, vehicle.rim_*)."""
+    model.build()
+    x = model.X
+    m = np.asarray(model.nodal_mass_phys, float)
+    r2 = x[:, 0] ** 2 + x[:, 2] ** 2
+    return float(m.sum()), float(np.sum(m * r2))
+
+
+# ---------------------------------------------------------------------- load-deflection
+def _static(cfg, work: Path, factors) -> tuple[list[dict], dict, SimpleNamespace]:
+    from .stage import SimulationRun
+
+    ctx = SimpleNamespace(cfg=cfg, run_dir=work, inputs_sha256="characterize", extra={})
+    sr = SimulationRun(ctx)
+    st_inf = sr._phase_inflate(None)
+    meta_inf = dict(sr.meta)
+    rows = []
+    W = cfg.vehicle.wheel_load_n
+    for k in factors:
+        cfg_k = _cfg_with(cfg, vehicle__wheel_load_n=float(k * W))
+        r = SimulationRun(SimpleNamespace(cfg=cfg_k, run_dir=work, inputs_sha256="characterize", extra={}))
+        r.meta = {**meta_inf, "phase": "load", "load_start": True}
+        r.meta.pop("load_end_step", None)
+        st = r._phase_load({key: np.array(v, copy=True) for key, v in st_inf.items()})
+        x = st["x"]
+        tn = r.fac.tread_nodes
+        datum = r.meta["road_datum_z_m"]
+        touch = tn[x[tn, 2] <= datum + 1e-4]
+        width = float(np.ptp(x[touch, 1])) if touch.size else 0.0
+        rows.append({"load_factor": float(k), "load_n": float(k * W),
+                     "road_load_n": float(r.meta["static_road_load_n"]),
+                     "deflection_m": float(r.meta["static_deflection_m"]),
+                     "contact_length_m": float(r.meta["footprint_length_m"]),
+                     "contact_width_m": width})
+        log.info("characterize: %.2f W -> %.2f mm, contact %.0f x %.0f mm", k,
+                 rows[-1]["deflection_m"] * 1e3, rows[-1]["contact_length_m"] * 1e3, width * 1e3)
+    return rows, {"state": st_inf, "meta": meta_inf}, sr
+
+
+def vertical_stiffness(rows: list[dict], W: float) -> tuple[float, float]:
+    """(tangent at W from the loads around it, secant W / deflection at W)."""
+    F = np.array([r["road_load_n"] for r in rows])
+    d = np.array([r["deflection_m"] for r in rows])
+    i = int(np.argmin(np.abs(np.array([r["load_factor"] for r in rows]) - 1.0)))
+    lo, hi = max(i - 1, 0), min(i + 1, len(rows) - 1)
+    tangent = (F[hi] - F[lo]) / (d[hi] - d[lo]) if hi > lo else F[i] / d[i]
+    return float(tangent), float(F[i] / d[i])
+
+
+# ---------------------------------------------------------------------- modes
+def fit_decay(t: np.ndarray, y: np.ndarray, f_guess: float) -> tuple[float, float]:
+    """(natural frequency Hz, damping ratio) of y(t) ~ A exp(-z w t) sin(w sqrt(1-z^2) t + p) + c,
+    fitted from the FFT peak; (nan, nan) where the fit does not converge."""
+    from scipy.optimize import curve_fit
+
+    def model(tt, A, f, z, p, c):
+        w = 2 * np.pi * f
+        return A * np.exp(-z * w * tt) * np.sin(w * np.sqrt(max(1 - z * z, 1e-9)) * tt + p) + c
+
+    A0 = float(np.max(np.abs(y - y.mean())))
+    best = None
+    for p0 in (0.0, np.pi / 2, np.pi, -np.pi / 2):
+        try:
+            popt, _ = curve_fit(model, t, y, p0=(A0, f_guess, 0.05, p0, float(y.mean())),
+                                bounds=([-np.inf, 0.5 * f_guess, 0.0, -10, -np.inf],
+                                        [np.inf, 2.0 * f_guess, 0.9, 10, np.inf]), maxfev=20000)
+        except (RuntimeError, ValueError):
+            continue
+        res = float(np.sum((model(t, *popt) - y) ** 2))
+        if best is None or res < best[0]:
+            best = (res, popt)
+    if best is None:
+        return float("nan"), float("nan")
+    return float(best[1][1]), float(best[1][2])
+
+
+def spectral_peak(t: np.ndarray, y: np.ndarray, band=MODE_BAND_HZ, stationary=False) -> tuple[float, float]:
+    """(peak frequency Hz, half-power damping ratio) of y's spectrum within band (zero padded
+    8x; the half-power width over 2 f is the damping ratio of a single mode). A free decay is
+    taken unwindowed (it has died out by the record's end); a stationary signal with a Hann
+    window."""
+    y = np.asarray(y, float) - np.mean(y)
+    dt = float(np.mean(np.diff(t)))
+    n = 8 * len(y)
+    P = np.abs(np.fft.rfft(y * (np.hanning(len(y)) if stationary else 1.0), n)) ** 2
+    f = np.fft.rfftfreq(n, dt)
+    sel = (f >= band[0]) & (f <= band[1])
+    if not sel.any():
+        return float("nan"), float("nan")
+    i = int(np.flatnonzero(sel)[np.argmax(P[sel])])
+    half = P[i] / 2
+    lo = i
+    while lo > 0 and P[lo] > half:
+        lo -= 1
+    hi = i
+    while hi < len(P) - 1 and P[hi] > half:
+        hi += 1
+    # the half-power width cannot be narrower than the record's resolution 1 / T
+    return float(f[i]), float(max(f[hi] - f[lo], 1.0 / (len(y) * dt)) / (2 * f[i]))
+
+
+def _modal(sr, inflated: dict, duration_s: float) -> tuple[list[dict], dict]:
+    m = sr._model(PhaseSpec("modal", None, "held", False))
+    st = {k: np.array(v, copy=True) for k, v in inflated["state"].items()}
+    x = st["x"]
+    r = np.hypot(x[:, 0], x[:, 2])
+    rim_r = float(r[sr.fac.rim_nodes].min())
+    r_out = float(r.max())
+    band = np.flatnonzero(r >= r_out - BAND_FRACTION * (r_out - rim_r))
+    band = np.setdiff1d(band, sr.fac.rim_nodes)
+    rb = float(np.mean(r[band]))
+    w0 = IMPULSE_M_S / rb
+    v = st["v"]
+    # forward, downward and about the axle at once: the three signals below pick their own mode
+    v[band, 0] += IMPULSE_M_S + w0 * x[band, 2]
+    v[band, 2] += -IMPULSE_M_S - w0 * x[band, 0]
+    m.set_state(st)
+    x0 = np.array(m.positions[band], copy=True)
+    mb = np.asarray(m.nodal_mass_phys, float)[band]
+    every = max(1, int(round(MODAL_SAMPLE_S / m.dt)))
+    n = int(math.ceil(duration_s / (every * m.dt)))
+    t, ux, uz, th = [], [], [], []
+    for _ in range(n):
+        m.run(every, history_every=every, chunk=every, energy_tol=0.0)
+        u = m.positions[band] - x0
+        t.append(m.time)
+        ux.append(np.sum(mb * u[:, 0]) / mb.sum())
+        uz.append(np.sum(mb * u[:, 2]) / mb.sum())
+        # rotation about +y of the band: (z u_x - x u_z) / r^2, mass weighted
+        xb = x0
+        th.append(np.sum(mb * (xb[:, 2] * u[:, 0] - xb[:, 0] * u[:, 2]) / (xb[:, 0] ** 2 + xb[:, 2] ** 2)) / mb.sum())
+    t = np.asarray(t) - t[0]
+    sig = {"time_s": t, "fore_aft_m": np.asarray(ux), "vertical_m": np.asarray(uz),
+           "wind_up_rad": np.asarray(th)}
+    modes = []
+    for name, key in (("fore_aft", "fore_aft_m"), ("vertical", "vertical_m"), ("wind_up", "wind_up_rad")):
+        f_pk, z_hp = spectral_peak(t, sig[key])
+        f_fit, z_fit = fit_decay(t, sig[key], f_pk) if np.isfinite(f_pk) else (float("nan"),) * 2
+        ok = np.isfinite(f_fit) and abs(f_fit / f_pk - 1) < 0.2
+        modes.append({"name": name, "boundary": "rim_fixed",
+                      "frequency_hz": f_fit if ok else f_pk, "damping_ratio": z_fit if ok else z_hp,
+                      "spectral_peak_hz": f_pk, "half_power_damping_ratio": z_hp,
+                      "method": "decaying-sine fit" if ok else "spectral peak, half power"})
+    return modes, sig
+
+
+# ---------------------------------------------------------------------- rolling
+def _flat_runs(cfg, rd: Path, speeds) -> tuple[dict, dict | None]:
+    from ..stages import BY_NAME, execute
+
+    crr, wheel = {}, None
+    for v in speeds:
+        d = rd / "characterize" / f"flat_{v:g}kmh"
+        _share_upstream(rd, d)
+        c = _flat_cfg(cfg, v)
+        for st in ("gen-road", "simulate", "postprocess"):
+            execute(BY_NAME[st], c, d, skip_unchanged=True)
+        from ..artefacts import read_json
+
+        res = read_json(d / "results.json")
+        crr[f"{v:g}"] = float(res["crr_tyre_loss"])
+        if wheel is None:
+            wheel = _wheel_mode(d, res)
+    return crr, wheel
+
+
+def _wheel_mode(d: Path, res: dict) -> dict:
+    """The rim's spin-rate fluctuation over the calculation revolutions of a flat-road run: its
+    spectral peak is the wheel's rotational mode in rolling contact."""
+    from ..post.stage import read_history
+
+    h = read_history(d / "sim.h5")
+    x = h["x_m"] - h["x_m"][0]
+    lo, hi = res["revolution_bounds_m"][0][0], res["revolution_bounds_m"][-1][1]
+    sel = (x >= lo) & (x <= hi)
+    f, z = spectral_peak(h["time_s"][sel], h["rim_omega_rad_s"][sel], band=(5.0, 200.0), stationary=True)
+    T = float(h["time_s"][sel][-1] - h["time_s"][sel][0])
+    return {"name": "wheel_rotation", "boundary": "rolling_contact", "frequency_hz": f,
+            "damping_ratio": z, "resolution_hz": 1.0 / T,
+            "method": f"rim spin-rate spectrum at {res['speed_kmh']:g} km/h over the calculation "
+                      f"revolutions ({T:.2f} s), half power"}
+
+
+# ---------------------------------------------------------------------- stage
+def data_files(cfg) -> list[Path]:
+    return []
+
+
+def run(ctx) -> None:
+    from .inputs import load_materials, load_mesh
+
+    cfg, rd = ctx.cfg, ctx.run_dir
+    # read the inputs whole before anything is written: a damaged one changes nothing
+    load_materials(rd / "materials.h5")
+    load_mesh(rd / "mesh.h5")
+    ch = cfg.characterization
+    W = cfg.vehicle.wheel_load_n
+    work = rd / "characterize" / "static"
+    _share_upstream(rd, work)
+    from ..stages import BY_NAME, execute
+
+    flat = _flat_cfg(cfg)
+    execute(BY_NAME["gen-road"], flat, work, skip_unchanged=True)
+    rows, inflated, sr = _static(flat, work, ch.load_factors)
+    k_tan, k_sec = vertical_stiffness(rows, W)
+    at_w = min(rows, key=lambda r: abs(r["load_factor"] - 1.0))
+    m_nodes, i_tyre = spin_inertia(sr.fac.build(PhaseSpec("mass", None, "held", False)))
+    log.info("characterize: tyre %.2f kg on the nodes (mesh.h5 %.2f kg), spin inertia %.3f kg m2",
+             m_nodes, sr.mesh.mass_kg, i_tyre)
+    modes, sig = _modal(sr, inflated, ch.modal_duration_s)
+    crr, wheel = _flat_runs(cfg, rd, ch.flat_speeds_kmh)
+    if wheel is not None:
+        modes.append(wheel)
+    res = {
+        "vertical_stiffness_n_per_m": k_tan,
+        "vertical_stiffness_secant_n_per_m": k_sec,
+        "static_deflection_m": at_w["deflection_m"],
+        "contact_length_m": at_w["contact_length_m"],
+        "contact_width_m": at_w["contact_width_m"],
+        "load_deflection": rows,
+        "tyre_mass_kg": m_nodes,
+        "tyre_spin_inertia_kg_m2": i_tyre,
+        "assembly_spin_inertia_kg_m2": i_tyre + cfg.vehicle.rim_inertia_kg_m2,
+        "assembly_mass_kg": m_nodes + cfg.vehicle.rim_mass_kg,
+        "modes": modes,
+        "flat_crr_tyre_loss": crr,
+        "wheel_load_n": W,
+        "inflation_kpa": cfg.tyre.inflation_kpa,
+        "hourglass_form": cfg.simulation.hourglass_form,
+        "tread_void_ratio": float(sr.mesh.attrs.get("tread_void_ratio", 0.0)),
+    }
+    with ctx.open_artefact() as f:
+        g = f.create_group("modal")
+        for k, v in sig.items():
+            g.create_dataset(k, data=v)
+        ld = f.create_group("load_deflection")
+        for key in rows[0]:
+            ld.create_dataset(key, data=np.array([r[key] for r in rows]))
+        f.attrs["characterize_json"] = json.dumps(res, default=float)
+    write_json(rd / "characterize.json", res)
