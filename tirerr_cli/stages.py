@@ -121,8 +121,21 @@ def writable_folder(path: Path, what: str) -> Path:
 def compute_inputs_hash(cfg: Config, stage: Stage, run_dir: Path) -> str:
     mod = stage_module(stage)
     files = list(mod.data_files(cfg)) if hasattr(mod, "data_files") else []
-    secs = {s: section(cfg, s) for s in stage.sections}
+    # a data file enters by its name and content (inputs_sha256), not by where the checkout
+    # lies: the same config and data give the same hash in any folder, so a sweep resumes
+    secs = _without_locations({s: section(cfg, s) for s in stage.sections},
+                              {str(Path(f)): f"file:{Path(f).name}" for f in files})
     return artefacts.inputs_sha256(secs, files, [run_dir / u for u in stage.upstream])
+
+
+def _without_locations(node: Any, names: dict[str, str]) -> Any:
+    if isinstance(node, dict):
+        return {k: _without_locations(v, names) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_without_locations(v, names) for v in node]
+    if isinstance(node, str) and node in names:
+        return names[node]
+    return node
 
 
 def check_upstream(stage: Stage, run_dir: Path) -> None:

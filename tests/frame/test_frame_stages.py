@@ -47,3 +47,30 @@ def test_verify_json_feeds_the_report(tmp_path):
     assert "Verification of the solver" in page and "membrane_strip" in page
     res = CliRunner().invoke(app, ["verify", "--case", "nope"])
     assert res.exit_code == 2 and "allowed" in res.output
+
+
+def test_inputs_hash_does_not_depend_on_where_the_checkout_lies(tmp_path):
+    """The same config and data files in two folders give the same hash (a sweep resumes from
+    another checkout); a changed data file still changes it."""
+    import shutil
+
+    from tirerr_cli.stages import compute_inputs_hash
+
+    root = Path(__file__).resolve().parents[2]
+    hashes = []
+    for where in ("a", "b"):
+        d = tmp_path / where
+        shutil.copytree(root / "tirerr_cli" / "data" / "compounds", d / "compounds")
+        sets = [f"materials.rubbers.{c}.{k}={d / 'compounds' / f'{c}_{s}.csv'}"
+                for c in ("tread", "sidewall", "apex", "inner_liner")
+                for k, s in (("uniaxial_csv", "uniaxial"), ("relaxation_csv", "relaxation"))]
+        cfg = load_config(root / "configs" / "quickstart.yaml", sets)
+        hashes.append(compute_inputs_hash(cfg, BY_NAME["fit-materials"], d / "run"))
+    assert hashes[0] == hashes[1]
+    f = tmp_path / "b" / "compounds" / "tread_uniaxial.csv"
+    f.write_text(f.read_text() + "\n")
+    cfg = load_config(root / "configs" / "quickstart.yaml", [
+        f"materials.rubbers.{c}.{k}={tmp_path / 'b' / 'compounds' / f'{c}_{s}.csv'}"
+        for c in ("tread", "sidewall", "apex", "inner_liner")
+        for k, s in (("uniaxial_csv", "uniaxial"), ("relaxation_csv", "relaxation"))])
+    assert compute_inputs_hash(cfg, BY_NAME["fit-materials"], tmp_path / "b" / "run") != hashes[0]
