@@ -9,7 +9,7 @@ SURFACES ?= smooth_runway rough_runway
 SWEEP_BASE ?= configs/quickstart.yaml
 PYTEST_ARGS ?=
 
-.PHONY: test test-fast run bench lint clean verify sweep paper paper-quick paper-flat cleats characterize install
+.PHONY: test test-fast run bench lint clean verify sweep paper paper-quick paper-flat cleats characterize convergence install
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -41,7 +41,8 @@ verify: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/tirerr bench --json runs/bench.json
 	$(BIN)/python -m tirerr_cli.road.bench
-	@if [ -f runs/quickstart/road.h5 ]; then $(BIN)/python -m tirerr_cli.sim.bench runs/quickstart; \
+	@if [ -f runs/quickstart/road.h5 ]; then $(BIN)/tirerr bench --tyre runs/quickstart; \
+	  $(BIN)/python -m tirerr_cli.sim.bench runs/quickstart; \
 	  else echo "sim bench: run 'make run' first (it needs runs/quickstart)"; fi
 
 lint: $(STAMP)
@@ -63,6 +64,11 @@ paper: $(STAMP)
 ## make characterize: the paper tyre's mass, inertia, stiffness, modes and flat-road loss beside PHYSICS §6
 characterize: $(STAMP)
 	$(BIN)/tirerr run configs/paper/characterize.yaml
+
+## make convergence: the tyre-only flat-road loss against element layers, sectors and hourglass form (hours)
+convergence: $(STAMP)
+	$(BIN)/tirerr sweep configs/sweeps/convergence_layers.yaml
+	$(BIN)/tirerr sweep configs/sweeps/convergence_sectors.yaml
 
 ## make paper-quick: the same grid and seeds on the quick-start mesh (about an hour on 2 cores)
 paper-quick: $(STAMP)

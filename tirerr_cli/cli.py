@@ -187,17 +187,27 @@ def verify_cmd(
 def bench_cmd(
     json_out: Optional[Path] = typer.Option(None, "--json", help="Write the figures as JSON here."),
     n_elements: int = typer.Option(50000, "--elements", min=8, help="Hexahedra in the block mesh."),
+    tyre: Optional[Path] = typer.Option(None, "--tyre", help="Time the tyre model of this run folder instead: ms per step on 1 and 2 threads and each part's share."),
 ) -> None:
-    """Solver benchmark: ns per element-cycle, 2-thread speed-up, compile time."""
+    """Solver benchmark: ns per element-cycle, 2-thread speed-up, compile time (or, with
+    --tyre RUN, the tyre model's step and its parts)."""
 
     def body():
         import json
 
-        from .artefacts import write_json
+        from .artefacts import check_artefact, write_json
         from .solver.bench import run_bench
 
-        res = run_bench(n_elements=n_elements)
-        typer.echo(json.dumps(res, indent=2))
+        if tyre is not None:
+            from .sim.bench import format_tyre_bench, tyre_bench
+
+            for name in ("materials.h5", "mesh.h5", "road.h5"):
+                check_artefact(Path(tyre) / name)
+            res = tyre_bench(Path(tyre))
+            typer.echo(format_tyre_bench(res))
+        else:
+            res = run_bench(n_elements=n_elements)
+            typer.echo(json.dumps(res, indent=2))
         if json_out:
             write_json(json_out, res)
 

@@ -130,3 +130,18 @@ def test_step_cost_split_is_measured(upstream):
     assert 0.0 < out["rim_share"] < 1.0
     assert out["contact_and_rim_share"] == pytest.approx(out["contact_share"] + out["rim_share"])
     assert out["n_rim_nodes"] > 0 and out["n_contact_nodes"] > 0
+
+
+def test_tyre_bench_times_every_part_of_the_step(upstream):
+    """`tirerr bench --tyre RUN`: the step on each thread count and every part of it timed on
+    the model's own arrays (figures, not asserts: only their presence and sign are tested)."""
+    from tirerr_cli.sim.bench import format_tyre_bench, tyre_bench
+
+    _, run = upstream
+    out = tyre_bench(run, n_steps=5, threads=(1,))
+    r = out["threads"]["1"]
+    assert r["step_ms"] > 0
+    assert set(r["parts_ms"]) >= {"hex", "membranes", "pressure", "gather", "contact",
+                                  "rim and quarter car", "node update"}
+    assert all(v > 0 for v in r["parts_ms"].values())
+    assert "ms per step" in format_tyre_bench(out)

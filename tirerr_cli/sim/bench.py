@@ -85,6 +85,116 @@ def run_bench(run_dir: Path, n_steps: int = 1000) -> dict:
     return out
 
 
+def _parts(M, S):
+    """Each part of integrator.step as a closure on the model's own arrays, in step order."""
+    from ..solver.assembly import gather, node_update
+    from ..solver.contact import contact_forces
+    from ..solver.hex8 import hex_forces
+    from ..solver.hourglass import hourglass_forces
+    from ..solver.integrator import (
+        FP_DX,
+        FP_MU,
+        FP_X0,
+        IP_MSEARCH,
+        IP_MSLOT0,
+        IP_PSLOT0,
+        SC_DT,
+        SC_DTPREV,
+        SC_T,
+        rim_update,
+    )
+    from ..solver.loads import pressure_forces
+    from ..solver.membrane import membrane_forces
+
+    t, dt, dtp = S.scal[SC_T], S.scal[SC_DT], S.scal[SC_DTPREV]
+    parts = {
+        "hex": lambda: hex_forces(S.x, S.v, M.conn, M.Bj, M.V0, M.L0, M.hB, M.khg, S.H, S.S0old, M.h_lo,
+                                  M.h_hi, M.h_mat, M.matp, M.prony_g, M.prony_tau, dtp, S.slots, S.hp,
+                                  S.minJ, S.minJ_e, False),
+    }
+    if M.hgL.shape[0]:
+        parts["hourglass (physical)"] = lambda: hourglass_forces(
+            S.x, M.conn, M.hB, M.V0, M.hgL, S.hg_d, S.hg_H, M.h_lo, M.h_hi, M.h_mat, M.hg_on, M.matp,
+            M.prony_g, M.prony_tau, dtp, S.slots, S.hgp, False)
+    parts["membranes"] = lambda: membrane_forces(S.x, M.mconn, M.md, M.mw, M.mlayer, M.lay_k, M.lay_cf,
+                                                 M.m_lo, M.m_hi, M.ipar[IP_MSLOT0], S.slots, S.mp)
+    parts["pressure"] = lambda: pressure_forces(S.x, S.v, M.faces, M.fp, M.famp, M.akind, M.apar, M.aoff,
+                                                M.atab_t, M.atab_a, t, dtp, M.p_lo, M.p_hi,
+                                                M.ipar[IP_PSLOT0], S.slots, S.pp)
+    parts["gather"] = lambda: gather(S.slots, M.node_ptr, M.node_slot, M.n_lo, M.n_hi, S.fn)
+    parts["contact"] = lambda: contact_forces(S.x, S.v, M.cnodes, M.ckn, M.ccn, M.ckt, M.fpar[FP_MU],
+                                              M.fpar[FP_X0], M.fpar[FP_DX], M.road_z, M.ipar[IP_MSEARCH],
+                                              dtp, S.ut, S.fold, S.gap, M.c_lo, M.c_hi, S.fn, S.cp)
+    parts["rim and quarter car"] = lambda: rim_update(M, S, t, dt, dtp)
+    parts["node update"] = lambda: node_update(S.x, S.v, S.fn, M.m, M.mphys, M.am, M.grav, M.node_rb,
+                                               M.bc_code, M.bc_val, M.bc_amp, M.bc_group, M.akind, M.apar,
+                                               M.aoff, M.atab_t, M.atab_a, t, dt, dtp, M.n_lo, M.n_hi,
+                                               S.npart, S.react, S.bad_node)
+    return parts
+
+
+def tyre_bench(run_dir: Path, n_steps: int = 300, threads=(1, 2)) -> dict:
+    """`tirerr bench --tyre RUN`: the tyre model's step (rolling, contact on) in ms on each
+    thread count, and each part's share, every part timed alone on the model's own arrays
+    (a Python call per part adds a few microseconds of dispatch that the compiled step does
+    not pay, so the shares of the small parts are upper bounds)."""
+    import numba
+    import yaml
+
+    run_dir = Path(run_dir)
+    cfg = validate(yaml.safe_load(read_config_yaml(run_dir / "mesh.h5")))
+    mesh, mats, road = load_mesh(run_dir / "mesh.h5"), load_materials(run_dir / "materials.h5"), load_road(run_dir / "road.h5")
+    fac = TyreModelFactory(cfg, mesh, mats, road)
+    datum = float(mesh.nodes_m[fac.tread_nodes, 2].min()) - 1e-3
+    saved = numba.get_num_threads()
+    out = {"run": str(run_dir), "n_hex": int(mesh.hex.shape[0]),
+           "n_membranes": int(sum(len(m) for m in mesh.membranes.values())),
+           "n_nodes": int(mesh.nodes_m.shape[0]), "hourglass_form": cfg.simulation.hourglass_form,
+           "threads": {}}
+    try:
+        for nt in threads:
+            if nt > numba.config.NUMBA_NUM_THREADS:
+                continue
+            numba.set_num_threads(nt)
+            model = fac.build(PhaseSpec("roll", None, "rolling", True), datum)
+            model.set_dt(None)
+            step = _time(model, n_steps)
+            M, S = model._MA, model._ST
+            S.v[...] = 0.0   # the parts run on a still tyre: node_update moves nothing
+            shares = {}
+            for name, fn in _parts(M, S).items():
+                fn()
+                t0 = time.perf_counter()
+                for _ in range(n_steps):
+                    fn()
+                shares[name] = (time.perf_counter() - t0) / n_steps
+            total = sum(shares.values())
+            out["threads"][str(nt)] = {
+                "step_ms": step * 1e3, "parts_ms": {k: v * 1e3 for k, v in shares.items()},
+                "shares": {k: v / step for k, v in shares.items()}, "parts_sum_over_step": total / step,
+                "hex_ns_per_element": shares["hex"] / out["n_hex"] * 1e9}
+    finally:
+        numba.set_num_threads(saved)
+    t = out["threads"]
+    if "1" in t and "2" in t:
+        out["speedup_2_threads"] = t["1"]["step_ms"] / t["2"]["step_ms"]
+    return out
+
+
+def format_tyre_bench(res: dict) -> str:
+    lines = [f"tyre step of {res['run']}: {res['n_hex']} hexes, {res['n_membranes']} membranes, "
+             f"{res['n_nodes']} nodes, hourglass {res['hourglass_form']}"]
+    for nt, r in res["threads"].items():
+        lines.append(f"  {nt} thread(s): {r['step_ms']:.3f} ms per step "
+                     f"(hex {r['hex_ns_per_element']:.0f} ns per element)")
+        for k, v in r["parts_ms"].items():
+            lines.append(f"    {k:22s} {v:8.4f} ms  {100 * r['shares'][k]:5.1f} %")
+        lines.append(f"    {'parts / step':22s} {100 * r['parts_sum_over_step']:5.1f} %")
+    if "speedup_2_threads" in res:
+        lines.append(f"  2-thread speed-up {res['speedup_2_threads']:.2f}")
+    return "\n".join(lines)
+
+
 if __name__ == "__main__":
     rd = Path(sys.argv[1] if len(sys.argv) > 1 else "runs/quickstart")
     n = int(sys.argv[2]) if len(sys.argv) > 2 else 1000
