@@ -3,7 +3,7 @@
 extends: quickstart.yaml
 name: cleat_25mm
 tyre: {inflation_kpa: 200}
-vehicle: {speed_kmh: 30}
+vehicle: {speed_kmh: 30, rig: fixed_axle}  # the axle at its static loaded height, as the paper ran it
 road:
   profile: cleat
   cleat: {width_mm: 25, height_mm: 25, corner_radius_mm: 2}

@@ -41,6 +41,18 @@ class Config(Strict):
     characterization: CharacterizationCfg = CharacterizationCfg()
 
     @model_validator(mode="after")
+    def _fixed_axle_starts_flat(self) -> Config:
+        # the axle is held at the height of the static loaded state, which the load step finds
+        # on the road under the start: that road must be flat there
+        if (self.vehicle.rig == "fixed_axle" and self.road.profile in ("psd", "file")
+                and self.road.flat_length_m == 0):
+            raise ValueError(
+                "vehicle.rig: fixed_axle holds the axle at the static loaded height found on the flat "
+                "start of the road, and road.flat_length_m is 0 on an uneven road: give a flat length "
+                "(or auto) or use rig: quarter_car")
+        return self
+
+    @model_validator(mode="after")
     def _history_resolves_a_revolution(self) -> Config:
         # the per-revolution statistics, the stationarity check and the Fx spectrum read the
         # history samples; fewer than MIN_SAMPLES_PER_REV per revolution would end postprocess

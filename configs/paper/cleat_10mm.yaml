@@ -3,7 +3,7 @@
 # 10 mm high cleat at 30 km/h and 200 kPa.
 extends: ../paper_base.yaml
 name: cleat_10mm_paper_mesh
-vehicle: {speed_kmh: 30}
+vehicle: {speed_kmh: 30, rig: fixed_axle}  # the axle at its static loaded height, as the paper ran it
 road:
   profile: cleat
   cleat: {width_mm: 25, height_mm: 10, corner_radius_mm: 2}

@@ -97,7 +97,8 @@ def test_the_known_bad_values_are_refused_with_their_key():
                       (["road.profile=cleat", "road.spacing_mm=20"], "cleat.width_mm"),
                       (["simulation.history_interval_s=0.01"], "history_interval_s"),
                       (["simulation.target_dt_s=1.0"], "target_dt_s"),
-                      (["simulation.settle_time_s=0"], "settle_time_s")):
+                      (["simulation.settle_time_s=0"], "settle_time_s"),
+                      (["vehicle.rig=fixed_axle", "road.flat_length_m=0"], "fixed_axle")):
         with pytest.raises(ConfigError, match=key):
             load_config(QUICK, sets)
 

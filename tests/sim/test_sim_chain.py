@@ -5,6 +5,7 @@ are the ones that hold at any resolution (energy balance, kinematics), not the p
 bands of PHYSICS §6, which the quick-start and paper meshes are judged against.
 """
 
+import json
 from pathlib import Path
 
 import h5py
@@ -145,3 +146,40 @@ def test_tyre_bench_times_every_part_of_the_step(upstream):
                                   "rim and quarter car", "node update"}
     assert all(v > 0 for v in r["parts_ms"].values())
     assert "ms per step" in format_tyre_bench(out)
+
+
+def test_fixed_axle_holds_the_rim_height_and_reports_the_axle_reactions(upstream, tmp_path):
+    """vehicle.rig: fixed_axle (P Figs 4-6: "the height of the tire is fixed"): the rim stays at
+    the height of the static loaded state while rolling over a cleat; spindle Fz is the axle's
+    reaction, at the chassis weight before the cleat and above it on the cleat; Fx swings both
+    ways (pushed back climbing, forward coming off)."""
+    _, run = upstream
+    cfg = load_config(ROOT / "configs" / "tiny.yaml", [
+        "vehicle.rig=fixed_axle", "road.profile=cleat", "road.cleat.height_mm=20",
+        "vehicle.speed_kmh=30", "road.calc_revolutions=0.25", "road.transition_length_m=0.0",
+        "road.run_out_m=0.0"])
+    d = tmp_path / "fa"
+    _copy_upstream(run, d)
+    for st in ("build-mesh", "gen-road", "simulate"):
+        execute(BY_NAME[st], cfg, d, force=True)
+    with h5py.File(d / "sim.h5") as f:
+        x = f["history/x_m"][()]
+        z = f["history/rim_z_m"][()]
+        fz = f["history/spindle_fz_n"][()]
+        fx = f["history/spindle_fx_n"][()]
+        checks = dict(f["checks"].attrs)
+        meta = json.loads(f.attrs["meta_json"])
+        road = f["history/contact_force_n"][()]
+    assert meta["rig"] == "fixed_axle"
+    assert np.ptp(z) < 1e-9                         # the axle does not move vertically
+    assert z[0] == pytest.approx(checks["loaded_radius_m"], abs=1e-6)
+    before = (x > 0.1) & (x < 0.2)                    # rolling on the flat, before the cleat
+    # the axle's reaction and the weight of rim and tyre balance the road's force
+    unsprung_w = checks["unsprung_mass_kg"] * cfg.vehicle.gravity_m_s2
+    assert np.mean(fz[before]) == pytest.approx(np.mean(road[before]) - unsprung_w, rel=0.02)
+    # rolling at the static height the tyre carries more than its static load: it is stiffer
+    # rolling than in the slow load step (3310 N against 3000 N on the tiny tyre at 30 km/h)
+    assert 1.0 < np.mean(road[before]) / cfg.vehicle.wheel_load_n < 1.25
+    on = x > 0.2
+    assert fz[on].max() > 1.2 * np.mean(fz[before])
+    assert fx[on].max() > 0 > fx[on].min()

@@ -47,7 +47,9 @@ def contract_history(raw: dict[str, np.ndarray], meta: dict) -> dict[str, np.nda
         "rim_angle_rad": raw["rb_angle_y"] - a0,
         "rim_omega_rad_s": raw["rb_omega_y"],
         "spindle_fx_n": raw["rb_fx"],
-        "spindle_fz_n": raw["susp_force"],
+        # the suspension's compression force, or with a fixed axle the axle's downward push on
+        # the rim (minus its upward reaction), both about the chassis weight at rest
+        "spindle_fz_n": -raw["rb_fz"] if meta.get("rig") == "fixed_axle" else raw["susp_force"],
         "chassis_z_m": raw["chassis_z"] - datum,
         "rim_z_m": raw["rb_z"] - datum,
         "contact_force_n": raw["contact_fz"],

@@ -110,7 +110,8 @@ def section(cfg, run_dir: Path, fig_dir: Path):
     fig, axs = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True)
     axs[0].plot(h["time_s"], h["spindle_fx_n"], lw=0.7)
     axs[0].set_ylabel("spindle Fx (N)")
-    axs[1].plot(h["time_s"], h["spindle_fz_n"], lw=0.7, label="spindle Fz (suspension)")
+    fz_label = "spindle Fz (axle reaction)" if meta.get("rig") == "fixed_axle" else "spindle Fz (suspension)"
+    axs[1].plot(h["time_s"], h["spindle_fz_n"], lw=0.7, label=fz_label)
     axs[1].plot(h["time_s"], h["contact_force_n"], lw=0.7, label="road contact Fz")
     axs[1].set_ylabel("force (N)")
     axs[1].legend(fontsize=8)

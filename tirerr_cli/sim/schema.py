@@ -27,6 +27,11 @@ class VehicleCfg(Strict):
 
     # below 1 km/h rolling is quasi-static: an explicit dynamic model would need hours per metre
     speed_kmh: float = Field(30.0, ge=1, le=300)
+    # quarter_car: the rim rides under the chassis on the suspension (P Fig. 10);
+    # fixed_axle: the axle is held at the height of the static loaded state and moves at v,
+    # spin free, as the paper's cleat tests ran ("the height of the tire is fixed", P Figs 4-6);
+    # spindle_fz_n and spindle_fx_n are then the axle's reactions
+    rig: Literal["quarter_car", "fixed_axle"] = "quarter_car"
     wheel_load_n: float = Field(3000.0, gt=0, le=1e6)
     chassis_mass_kg: Literal["auto"] | float = "auto"
     gravity_m_s2: float = Field(9.8, gt=0, le=100)

@@ -50,7 +50,8 @@ class SimulationRun:
         self.ckpt_path = rd / "sim_checkpoint.npz"
         self.hist: dict[str, list[np.ndarray]] = {}
         self.pre_hist: dict[str, list[np.ndarray]] = {}
-        self.meta: dict = {"phase": "inflate", "inputs_sha256": ctx.inputs_sha256}
+        self.meta: dict = {"phase": "inflate", "inputs_sha256": ctx.inputs_sha256,
+                           "rig": ctx.cfg.vehicle.rig}
         self.frames = FrameStore()
         self._tangent = None  # d(chi)/d(theta) of the loaded shape, set by the load step
         self._stop = False

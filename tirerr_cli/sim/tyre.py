@@ -184,7 +184,8 @@ class TyreModelFactory:
         elif phase.rim == "loaded":
             dofs = dict(x="fixed", y="fixed", z="free", rx="fixed", ry="fixed", rz="fixed")
         else:
-            dofs = dict(x=("velocity", v), y="fixed", z="free", rx="fixed", ry="free", rz="fixed")
+            z_dof = "fixed" if cfg.vehicle.rig == "fixed_axle" else "free"
+            dofs = dict(x=("velocity", v), y="fixed", z=z_dof, rx="fixed", ry="free", rz="fixed")
         I = cfg.vehicle.rim_inertia_kg_m2
         rb = model.add_rigid_body(
             self.rim_nodes, ref_point=(0.0, 0.0, 0.0), mass=cfg.vehicle.rim_mass_kg,
@@ -204,6 +205,11 @@ class TyreModelFactory:
             model.add_quarter_car(rb, mass=m_c, k=0.0, c=c, dead_load=ld["chassis_weight_n"],
                                   height=self.QC_HEIGHT_M, fixed=True,
                                   extra_weight=ld["chassis_extra_force_n"])
+        elif phase.rim == "rolling" and cfg.vehicle.rig == "fixed_axle":
+            # the axle holds the rim at the loaded height: no suspension acts (a held chassis
+            # with no spring, damper or load keeps the histories' channels)
+            model.add_quarter_car(rb, mass=m_c, k=0.0, c=0.0, dead_load=0.0, height=self.QC_HEIGHT_M,
+                                  fixed=True)
         else:
             # spring compressed by the chassis weight at the starting gap: the chassis starts
             # at its own equilibrium
