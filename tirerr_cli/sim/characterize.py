@@ -235,11 +235,22 @@ def _flat_runs(cfg, rd: Path, speeds) -> tuple[dict, dict | None]:
         res = read_json(d / "results.json")
         crr[f"{v:g}"] = float(res["crr_tyre_loss"])
         if wheel is None:
-            wheel = _wheel_mode(d, res)
+            # below the tread's element-passing frequency, whose line dominates the spin rate
+            # of a coarse polygon (172 Hz at 30 km/h on 48 sectors)
+            f_pass = (v / 3.6) / (math.pi * float(h5_attr(d / "mesh.h5", "outer_diameter_m"))
+                                  / cfg.tyre.mesh.circumferential_elements)
+            wheel = _wheel_mode(d, res, (5.0, min(100.0, 0.6 * f_pass)))
     return crr, wheel
 
 
-def _wheel_mode(d: Path, res: dict) -> dict:
+def h5_attr(path: Path, name: str):
+    from ..artefacts import read_artefact
+
+    with read_artefact(path) as f:
+        return f.attrs[name]
+
+
+def _wheel_mode(d: Path, res: dict, band=(5.0, 100.0)) -> dict:
     """The rim's spin-rate fluctuation over the calculation revolutions of a flat-road run: its
     spectral peak is the wheel's rotational mode in rolling contact."""
     from ..post.stage import read_history
@@ -248,12 +259,12 @@ def _wheel_mode(d: Path, res: dict) -> dict:
     x = h["x_m"] - h["x_m"][0]
     lo, hi = res["revolution_bounds_m"][0][0], res["revolution_bounds_m"][-1][1]
     sel = (x >= lo) & (x <= hi)
-    f, z = spectral_peak(h["time_s"][sel], h["rim_omega_rad_s"][sel], band=(5.0, 200.0), stationary=True)
+    f, z = spectral_peak(h["time_s"][sel], h["rim_omega_rad_s"][sel], band=band, stationary=True)
     T = float(h["time_s"][sel][-1] - h["time_s"][sel][0])
     return {"name": "wheel_rotation", "boundary": "rolling_contact", "frequency_hz": f,
             "damping_ratio": z, "resolution_hz": 1.0 / T,
             "method": f"rim spin-rate spectrum at {res['speed_kmh']:g} km/h over the calculation "
-                      f"revolutions ({T:.2f} s), half power"}
+                      f"revolutions ({T:.2f} s, peak in {band[0]:g}-{band[1]:.0f} Hz), half power"}
 
 
 # ---------------------------------------------------------------------- stage
