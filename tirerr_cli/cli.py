@@ -188,6 +188,7 @@ def bench_cmd(
     json_out: Optional[Path] = typer.Option(None, "--json", help="Write the figures as JSON here."),
     n_elements: int = typer.Option(50000, "--elements", min=8, help="Hexahedra in the block mesh."),
     tyre: Optional[Path] = typer.Option(None, "--tyre", help="Time the tyre model of this run folder instead: ms per step on 1 and 2 threads and each part's share."),
+    hourglass_form: Optional[str] = typer.Option(None, "--hourglass-form", help="With --tyre: time this hourglass form (stiffness | physical) instead of the run's."),
 ) -> None:
     """Solver benchmark: ns per element-cycle, 2-thread speed-up, compile time (or, with
     --tyre RUN, the tyre model's step and its parts)."""
@@ -203,7 +204,9 @@ def bench_cmd(
 
             for name in ("materials.h5", "mesh.h5", "road.h5"):
                 check_artefact(Path(tyre) / name)
-            res = tyre_bench(Path(tyre))
+            if hourglass_form not in (None, "stiffness", "physical"):
+                raise ConfigError(f"--hourglass-form {hourglass_form}: allowed: stiffness, physical")
+            res = tyre_bench(Path(tyre), hourglass_form=hourglass_form)
             typer.echo(format_tyre_bench(res))
         else:
             res = run_bench(n_elements=n_elements)

@@ -183,3 +183,13 @@ def test_fixed_axle_holds_the_rim_height_and_reports_the_axle_reactions(upstream
     on = x > 0.2
     assert fz[on].max() > 1.2 * np.mean(fz[before])
     assert fx[on].max() > 0 > fx[on].min()
+
+
+def test_tyre_bench_refuses_an_unknown_hourglass_form(upstream):
+    from typer.testing import CliRunner
+
+    from tirerr_cli.cli import app
+
+    _, run = upstream
+    res = CliRunner().invoke(app, ["bench", "--tyre", str(run), "--hourglass-form", "soft"])
+    assert res.exit_code == 2 and "allowed" in res.output

@@ -133,7 +133,7 @@ def _parts(M, S):
     return parts
 
 
-def tyre_bench(run_dir: Path, n_steps: int = 300, threads=(1, 2)) -> dict:
+def tyre_bench(run_dir: Path, n_steps: int = 300, threads=(1, 2), hourglass_form: str | None = None) -> dict:
     """`tirerr bench --tyre RUN`: the tyre model's step (rolling, contact on) in ms on each
     thread count, and each part's share, every part timed alone on the model's own arrays
     (a Python call per part adds a few microseconds of dispatch that the compiled step does
@@ -142,7 +142,10 @@ def tyre_bench(run_dir: Path, n_steps: int = 300, threads=(1, 2)) -> dict:
     import yaml
 
     run_dir = Path(run_dir)
-    cfg = validate(yaml.safe_load(read_config_yaml(run_dir / "mesh.h5")))
+    data = yaml.safe_load(read_config_yaml(run_dir / "mesh.h5"))
+    if hourglass_form is not None:  # an A/B of the two hourglass forms on the same tyre
+        data.setdefault("simulation", {})["hourglass_form"] = hourglass_form
+    cfg = validate(data)
     mesh, mats, road = load_mesh(run_dir / "mesh.h5"), load_materials(run_dir / "materials.h5"), load_road(run_dir / "road.h5")
     fac = TyreModelFactory(cfg, mesh, mats, road)
     datum = float(mesh.nodes_m[fac.tread_nodes, 2].min()) - 1e-3
