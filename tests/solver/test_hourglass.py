@@ -158,3 +158,21 @@ def test_held_bend_relaxes_with_the_prony_series_and_dissipates_what_it_loses():
     w_inst = E * k ** 2 * V * C ** 2 / 6                   # instantaneous stored energy
     lost = sum(gi * w_inst * (1 - math.exp(-2 * t / ti)) for gi, ti in zip(g, tau))
     assert vd == pytest.approx(lost, rel=2e-3)             # midpoint rule, dt / tau = 0.05
+
+
+def test_the_kernels_inlined_compliance_is_compliance_form():
+    """The kernel inlines the compliance form per element; one branch with a random state
+    must dissipate dt / (g tau) x compliance_form(h_mid) / 4 with the reference function."""
+    from tirerr_cli.solver.hourglass import compliance_form
+
+    g, tau, dt = 0.4, 3e-3, 1e-4
+    el = Element((g,), (tau,))
+    rng = np.random.default_rng(4)
+    x1 = X + 1e-3 * C * rng.standard_normal(X.shape)
+    el(x1, dt=0.0, update=True)            # branch loaded from the random deformation
+    h_old = el.H[0, 0].copy()
+    part, _ = el(x1, dt=dt, update=True)    # held: h decays by a
+    h_new = el.H[0, 0].copy()
+    E, nu, Ep = moduli(MU, K)
+    ref = dt * 0.25 / (g * tau) * compliance_form(h_old + h_new, A, B, C, V, E, nu, Ep, MU)
+    assert part[HG_VD] == pytest.approx(ref, rel=1e-12)

@@ -244,6 +244,20 @@ def hourglass_forces(x, conn, hB, V0, L, dold, Hh, chunk_lo, chunk_hi, chunk_mat
                 local_forces(dold[e], a, b, cc, V, E, nu, Ep, mu, p0o)
                 for k in range(N_HGC):
                     hs_old[k] = 0.0
+                # the compliance form's element constants, once for all branches (the same
+                # quadratic form as compliance_form, which the tests hold it to)
+                s3 = V / 3.0
+                c_ps = 1.0 / (s3 * Ep * (1.0 - nu * nu))
+                A_ = 1.0 / a
+                B_ = 1.0 / b
+                C_ = 1.0 / cc
+                f_ = 1.0 / (-2.0 * A_ * B_ * C_)
+                z11, z12, z13 = -f_ * B_ * C_, -f_ * A_ * B_, f_ * B_ * B_
+                z21, z22, z23 = -f_ * A_ * C_, f_ * A_ * A_, -f_ * A_ * B_
+                z31, z32, z33 = f_ * C_ * C_, -f_ * A_ * C_, -f_ * B_ * C_
+                c_sh = 1.0 / (s3 * mu)
+                s4i = 9.0 / (V * E)
+                c41, c42, c43 = a * a * s4i, b * b * s4i, cc * cc * s4i
                 for i in range(nact):
                     for k in range(N_HGC):
                         ho = Hh[e, i, k]
@@ -253,7 +267,22 @@ def hourglass_forces(x, conn, hB, V0, L, dold, Hh, chunk_lo, chunk_hi, chunk_mat
                         mid[k] = ho + hn
                         if update_history:
                             Hh[e, i, k] = hn
-                    vd += dt_prev * pk[i] * compliance_form(mid, a, b, cc, V, E, nu, Ep, mu)
+                    p1 = mid[6] * a
+                    p2 = mid[4] * b
+                    r = p1 * p1 + p2 * p2 - 2.0 * nu * p1 * p2
+                    p1 = mid[0] * a
+                    p2 = mid[5] * cc
+                    r += p1 * p1 + p2 * p2 - 2.0 * nu * p1 * p2
+                    p1 = mid[1] * b
+                    p2 = mid[8] * cc
+                    r += p1 * p1 + p2 * p2 - 2.0 * nu * p1 * p2
+                    r *= c_ps
+                    y1 = z11 * mid[2] + z12 * mid[3] + z13 * mid[7]
+                    y2 = z21 * mid[2] + z22 * mid[3] + z23 * mid[7]
+                    y3 = z31 * mid[2] + z32 * mid[3] + z33 * mid[7]
+                    r += (y1 * y1 + y2 * y2 + y3 * y3) * c_sh
+                    r += mid[9] * mid[9] * c41 + mid[10] * mid[10] * c42 + mid[11] * mid[11] * c43
+                    vd += dt_prev * pk[i] * r
                 # branch work: the mean branch force over the step times the amplitude increment
                 for k in range(N_HGC):
                     w_pr += 0.5 * (hs_old[k] + (q[k] - fel * p0[k])) * (d[k] - dold[e, k])
