@@ -134,7 +134,10 @@ REQUIRED = {
     "mesh.h5": ("nodes_m", "hex", "hex_component", "membranes", "sets/bead_nodes",
                 "sets/inner_faces", "sets/tread_nodes", "@outer_diameter_m", "@mass_kg"),
     "road.h5": ("profile/x_m", "profile/z_m", "@flat_length_m", "@transition_length_m", "@calc_start_m"),
-    "sim.h5": ("history/time_s", "history/x_m", "history/spindle_fx_n", "history/energy"),
+    # the channels postprocess, the report and characterize read (CONTRACT: sim.h5)
+    "sim.h5": tuple(f"history/{k}" for k in ("time_s", "x_m", "rim_angle_rad", "rim_omega_rad_s",
+                                             "spindle_fx_n", "spindle_fz_n", "contact_force_n",
+                                             "energy")),
     "results.h5": ("@crr_effective",),
     "characterize.h5": ("modal", "load_deflection", "@characterize_json"),
 }

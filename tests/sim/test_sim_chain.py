@@ -32,6 +32,23 @@ def _copy_upstream(src: Path, dst: Path):
         (dst / n).write_bytes((src / n).read_bytes())
 
 
+CLEAT_RUN = ["road.profile=cleat", "vehicle.speed_kmh=30", "road.calc_revolutions=0.25",
+             "road.transition_length_m=0.0", "road.run_out_m=0.0"]
+
+
+def _cleat_run(run: Path, d: Path, sets: list[str]):
+    """The tiny tyre simulated over a cleat (CLEAT_RUN + sets) in folder d: its sim.h5 history,
+    checks and meta."""
+    cfg = load_config(ROOT / "configs" / "tiny.yaml", CLEAT_RUN + sets)
+    _copy_upstream(run, d)
+    for st in ("build-mesh", "gen-road", "simulate"):
+        execute(BY_NAME[st], cfg, d, force=True)
+    with h5py.File(d / "sim.h5") as f:
+        h = {k: f["history"][k][()] for k in ("x_m", "rim_z_m", "spindle_fz_n", "spindle_fx_n",
+                                              "contact_force_n")}
+        return cfg, h, dict(f["checks"].attrs), json.loads(f.attrs["meta_json"])
+
+
 def test_simulate_contract_and_checks(upstream, tmp_path):
     cfg, run = upstream
     with h5py.File(run / "sim.h5") as f:
@@ -100,21 +117,12 @@ def test_cleat_force_peaks_grow_with_height(upstream, tmp_path):
     _, run = upstream
     peaks = {}
     for h in (10, 25):
-        cfg = load_config(ROOT / "configs" / "tiny.yaml", [
-            "road.profile=cleat", f"road.cleat.height_mm={h}", "vehicle.speed_kmh=30",
-            "tyre.mesh.circumferential_elements=96",
-            "road.calc_revolutions=0.25", "road.transition_length_m=0.0", "road.run_out_m=0.0"])
-        d = tmp_path / f"c{h}"
-        _copy_upstream(run, d)
-        for st in ("build-mesh", "gen-road", "simulate"):
-            execute(BY_NAME[st], cfg, d, force=True)
-        with h5py.File(d / "sim.h5") as f:
-            x = f["history/x_m"][()]
-            fz = f["history/spindle_fz_n"][()]
-            fx = f["history/spindle_fx_n"][()]
-            w_c = f["checks"].attrs["chassis_weight_n"]  # the suspension's static force
-            on = x > 0.2  # after the rolling start has settled, around the cleat at 0.3 m
-            peaks[h] = (fz[on].max() - w_c, fx[on].max(), fx[on].min())
+        _, hist, checks, _ = _cleat_run(run, tmp_path / f"c{h}", [
+            f"road.cleat.height_mm={h}", "tyre.mesh.circumferential_elements=96"])
+        x, fz, fx = hist["x_m"], hist["spindle_fz_n"], hist["spindle_fx_n"]
+        w_c = checks["chassis_weight_n"]  # the suspension's static force
+        on = x > 0.2  # after the rolling start has settled, around the cleat at 0.3 m
+        peaks[h] = (fz[on].max() - w_c, fx[on].max(), fx[on].min())
     assert peaks[25][0] > peaks[10][0] > 0
     assert peaks[25][1] > peaks[10][1] > 0
     assert peaks[25][2] < peaks[10][2] < 0
@@ -151,25 +159,13 @@ def test_tyre_bench_times_every_part_of_the_step(upstream):
 def test_fixed_axle_holds_the_rim_height_and_reports_the_axle_reactions(upstream, tmp_path):
     """vehicle.rig: fixed_axle (P Figs 4-6: "the height of the tire is fixed"): the rim stays at
     the height of the static loaded state while rolling over a cleat; spindle Fz is the axle's
-    reaction, at the chassis weight before the cleat and above it on the cleat; Fx swings both
-    ways (pushed back climbing, forward coming off)."""
+    reaction, which with the rim and tyre's weight balances the road's force, and rises on the
+    cleat; Fx swings both ways (pushed back climbing, forward coming off)."""
     _, run = upstream
-    cfg = load_config(ROOT / "configs" / "tiny.yaml", [
-        "vehicle.rig=fixed_axle", "road.profile=cleat", "road.cleat.height_mm=20",
-        "vehicle.speed_kmh=30", "road.calc_revolutions=0.25", "road.transition_length_m=0.0",
-        "road.run_out_m=0.0"])
-    d = tmp_path / "fa"
-    _copy_upstream(run, d)
-    for st in ("build-mesh", "gen-road", "simulate"):
-        execute(BY_NAME[st], cfg, d, force=True)
-    with h5py.File(d / "sim.h5") as f:
-        x = f["history/x_m"][()]
-        z = f["history/rim_z_m"][()]
-        fz = f["history/spindle_fz_n"][()]
-        fx = f["history/spindle_fx_n"][()]
-        checks = dict(f["checks"].attrs)
-        meta = json.loads(f.attrs["meta_json"])
-        road = f["history/contact_force_n"][()]
+    cfg, hist, checks, meta = _cleat_run(run, tmp_path / "fa", ["vehicle.rig=fixed_axle",
+                                                                 "road.cleat.height_mm=20"])
+    x, z, fz, fx, road = (hist[k] for k in ("x_m", "rim_z_m", "spindle_fz_n", "spindle_fx_n",
+                                            "contact_force_n"))
     assert meta["rig"] == "fixed_axle"
     assert np.ptp(z) < 1e-9                         # the axle does not move vertically
     assert z[0] == pytest.approx(checks["loaded_radius_m"], abs=1e-6)

@@ -160,10 +160,17 @@ def test_held_bend_relaxes_with_the_prony_series_and_dissipates_what_it_loses():
     assert vd == pytest.approx(lost, rel=2e-3)             # midpoint rule, dt / tau = 0.05
 
 
-def test_the_kernels_inlined_compliance_is_compliance_form():
-    """The kernel inlines the compliance form per element; one branch with a random state
-    must dissipate dt / (g tau) x compliance_form(h_mid) / 4 with the reference function."""
-    from tirerr_cli.solver.hourglass import compliance_form
+def test_compliance_is_the_inverse_form_and_the_kernel_books_it():
+    """compliance_form(K d) = d.K d for any amplitudes (K from local_forces: the inverse form,
+    checked independently), and one branch with a random state dissipates
+    dt / (g tau) x compliance_form(h_mid) / 4 in the kernel."""
+    from tirerr_cli.solver.hourglass import compliance_form, local_forces
+
+    E0, nu0, Ep0 = moduli(MU, K)
+    d = np.random.default_rng(7).standard_normal(12) * 1e-4
+    p = np.empty(12)
+    w = local_forces(d, A, B, C, V, E0, nu0, Ep0, MU, p)
+    assert compliance_form(p, A, B, C, V, E0, nu0, Ep0, MU) == pytest.approx(2 * w, rel=1e-12)
 
     g, tau, dt = 0.4, 3e-3, 1e-4
     el = Element((g,), (tau,))

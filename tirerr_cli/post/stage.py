@@ -12,7 +12,7 @@ from __future__ import annotations
 import h5py
 import numpy as np
 
-from ..artefacts import damaged, read_artefact, write_json
+from ..artefacts import read_artefact, write_json
 from ..config import ConfigError
 from . import metrics
 
@@ -30,16 +30,8 @@ STORED = {"kinetic_j": "kinetic", "internal_j": "internal (elastic + Prony branc
 OTHER_WORK = ("gravity_work_j", "pressure_work_j")
 
 
-# the history channels postprocess and the report read (CONTRACT: sim.h5)
-HISTORY_NEEDED = ("time_s", "x_m", "rim_angle_rad", "rim_omega_rad_s", "spindle_fx_n",
-                  "spindle_fz_n", "contact_force_n")
-
-
 def read_history(path) -> dict[str, np.ndarray]:
     with read_artefact(path) as f:
-        lacking = [k for k in HISTORY_NEEDED if k not in f["history"]]
-        if lacking:
-            raise damaged(path, f"history/{lacking[0]} is missing")
         h = {k: f["history"][k][()] for k in f["history"] if isinstance(f["history"][k], h5py.Dataset)}
         ge = f["history/energy"]
         h["energy"] = {k: ge[k][()] for k in ge if isinstance(ge[k], h5py.Dataset)}

@@ -268,10 +268,6 @@ def _wheel_mode(d: Path, res: dict, band=(5.0, 100.0)) -> dict:
 
 
 # ---------------------------------------------------------------------- stage
-def data_files(cfg) -> list[Path]:
-    return []
-
-
 def run(ctx) -> None:
     from .inputs import load_materials, load_mesh
 

@@ -117,31 +117,42 @@ def local_forces(d, a, b, c, V, E, nu, Ep, mu, out):
 
 
 @njit(**JIT)
-def compliance_form(p, a, b, c, V, E, nu, Ep, mu):
-    """p^T K^-1 p for generalised forces p (the inverse of local_forces' quadratic form)."""
+def compliance_constants(a, b, c, V, E, nu, Ep, mu):
+    """The element's constants of p^T K^-1 p (the inverse of local_forces' quadratic form):
+    computed once per element, applied to every Prony branch by compliance_apply."""
     s = V / 3.0
-    r = 0.0
-    den = s * Ep * (1.0 - nu * nu)
-    for i1, l1, i2, l2 in ((6, a, 4, b), (0, a, 5, c), (1, b, 8, c)):
-        p1 = p[i1] * l1
-        p2 = p[i2] * l2
-        r += (p1 * p1 + p2 * p2 - 2.0 * nu * p1 * p2) / den
+    c_ps = 1.0 / (s * Ep * (1.0 - nu * nu))
     # twist block K = s mu M^T M, M = [[A, C, 0], [B, 0, C], [0, B, A]] (A = 1/a, ...):
     # p^T K^-1 p = |M^-T p|^2 / (s mu), M^-1 = [[-BC, -AC, C^2], [-AB, A^2, -AC], [B^2, -AB, -BC]] / (-2ABC)
     A = 1.0 / a
     B = 1.0 / b
     C = 1.0 / c
     f = 1.0 / (-2.0 * A * B * C)
-    q1 = p[2]
-    q2 = p[3]
-    q3 = p[7]
-    z1 = f * (-B * C * q1 - A * B * q2 + B * B * q3)
-    z2 = f * (-A * C * q1 + A * A * q2 - A * B * q3)
-    z3 = f * (C * C * q1 - A * C * q2 - B * C * q3)
-    r += (z1 * z1 + z2 * z2 + z3 * z3) / (s * mu)
-    s4 = V / 9.0 * E
-    r += (p[9] * p[9] * a * a + p[10] * p[10] * b * b + p[11] * p[11] * c * c) / s4
-    return r
+    s4i = 9.0 / (V * E)
+    return (c_ps, -f * B * C, -f * A * B, f * B * B, -f * A * C, f * A * A, -f * A * B,
+            f * C * C, -f * A * C, -f * B * C, 1.0 / (s * mu), a * a * s4i, b * b * s4i, c * c * s4i)
+
+
+@njit(**JIT)
+def compliance_apply(p, a, b, c, nu, k):
+    """p^T K^-1 p with the constants k of compliance_constants."""
+    r = 0.0
+    for i1, l1, i2, l2 in ((6, a, 4, b), (0, a, 5, c), (1, b, 8, c)):
+        p1 = p[i1] * l1
+        p2 = p[i2] * l2
+        r += p1 * p1 + p2 * p2 - 2.0 * nu * p1 * p2
+    r *= k[0]
+    y1 = k[1] * p[2] + k[2] * p[3] + k[3] * p[7]
+    y2 = k[4] * p[2] + k[5] * p[3] + k[6] * p[7]
+    y3 = k[7] * p[2] + k[8] * p[3] + k[9] * p[7]
+    r += (y1 * y1 + y2 * y2 + y3 * y3) * k[10]
+    return r + p[9] * p[9] * k[11] + p[10] * p[10] * k[12] + p[11] * p[11] * k[13]
+
+
+@njit(**JIT)
+def compliance_form(p, a, b, c, V, E, nu, Ep, mu):
+    """p^T K^-1 p for generalised forces p (the inverse of local_forces' quadratic form)."""
+    return compliance_apply(p, a, b, c, nu, compliance_constants(a, b, c, V, E, nu, Ep, mu))
 
 
 @njit(parallel=True, **JIT)
@@ -244,20 +255,7 @@ def hourglass_forces(x, conn, hB, V0, L, dold, Hh, chunk_lo, chunk_hi, chunk_mat
                 local_forces(dold[e], a, b, cc, V, E, nu, Ep, mu, p0o)
                 for k in range(N_HGC):
                     hs_old[k] = 0.0
-                # the compliance form's element constants, once for all branches (the same
-                # quadratic form as compliance_form, which the tests hold it to)
-                s3 = V / 3.0
-                c_ps = 1.0 / (s3 * Ep * (1.0 - nu * nu))
-                A_ = 1.0 / a
-                B_ = 1.0 / b
-                C_ = 1.0 / cc
-                f_ = 1.0 / (-2.0 * A_ * B_ * C_)
-                z11, z12, z13 = -f_ * B_ * C_, -f_ * A_ * B_, f_ * B_ * B_
-                z21, z22, z23 = -f_ * A_ * C_, f_ * A_ * A_, -f_ * A_ * B_
-                z31, z32, z33 = f_ * C_ * C_, -f_ * A_ * C_, -f_ * B_ * C_
-                c_sh = 1.0 / (s3 * mu)
-                s4i = 9.0 / (V * E)
-                c41, c42, c43 = a * a * s4i, b * b * s4i, cc * cc * s4i
+                kc = compliance_constants(a, b, cc, V, E, nu, Ep, mu)  # once for all branches
                 for i in range(nact):
                     for k in range(N_HGC):
                         ho = Hh[e, i, k]
@@ -267,21 +265,7 @@ def hourglass_forces(x, conn, hB, V0, L, dold, Hh, chunk_lo, chunk_hi, chunk_mat
                         mid[k] = ho + hn
                         if update_history:
                             Hh[e, i, k] = hn
-                    p1 = mid[6] * a
-                    p2 = mid[4] * b
-                    r = p1 * p1 + p2 * p2 - 2.0 * nu * p1 * p2
-                    p1 = mid[0] * a
-                    p2 = mid[5] * cc
-                    r += p1 * p1 + p2 * p2 - 2.0 * nu * p1 * p2
-                    p1 = mid[1] * b
-                    p2 = mid[8] * cc
-                    r += p1 * p1 + p2 * p2 - 2.0 * nu * p1 * p2
-                    r *= c_ps
-                    y1 = z11 * mid[2] + z12 * mid[3] + z13 * mid[7]
-                    y2 = z21 * mid[2] + z22 * mid[3] + z23 * mid[7]
-                    y3 = z31 * mid[2] + z32 * mid[3] + z33 * mid[7]
-                    r += (y1 * y1 + y2 * y2 + y3 * y3) * c_sh
-                    r += mid[9] * mid[9] * c41 + mid[10] * mid[10] * c42 + mid[11] * mid[11] * c43
+                    r = compliance_apply(mid, a, b, cc, nu, kc)
                     vd += dt_prev * pk[i] * r
                 # branch work: the mean branch force over the step times the amplitude increment
                 for k in range(N_HGC):
