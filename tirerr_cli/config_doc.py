@@ -56,6 +56,12 @@ def rows(model: type[BaseModel], prefix: str = "") -> list[tuple[str, str, str, 
         if sub is not None:
             out += rows(sub, f"{key}.")
             continue
+        opt = [a for a in get_args(ann) if isinstance(a, type) and issubclass(a, BaseModel)]
+        if len(opt) == 1 and type(None) in get_args(ann):
+            # an optional block (absent: off): the block's line, then its keys
+            out.append((key, f"{opt[0].__name__} | null", "None", ""))
+            out += rows(opt[0], f"{key}.")
+            continue
         default = "required" if field.is_required() else repr(field.default)
         out.append((key, _type_name(ann), default, _constraints(field)))
     return out

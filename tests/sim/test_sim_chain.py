@@ -199,3 +199,32 @@ def test_tyre_bench_refuses_an_unknown_hourglass_form(upstream):
     _, run = upstream
     res = CliRunner().invoke(app, ["bench", "--tyre", str(run), "--hourglass-form", "soft"])
     assert res.exit_code == 2 and "allowed" in res.output
+
+
+def test_refined_arc_is_in_the_footprint_when_the_axle_reaches_the_cleat(upstream, tmp_path):
+    """tyre.mesh.refine_arc (issue 18): the arc placed for the cleat's centre is the tread at the
+    bottom when the axle passes it. Independent of the placement arithmetic: the rim's own
+    rotation between the rolling start and the cleat is the material angle then at the bottom
+    (a point at reference angle theta sits at theta - phi after a turn phi about +y, so theta =
+    phi is at the bottom), and it must be the arc's centre angle to within a tenth of the arc."""
+    _, run = upstream
+    centre = 0.4 + 0.0125  # CLEAT_RUN's cleat: 25 mm wide from flat_length_m
+    arc = "tyre.mesh.refine_arc={centre_travel_m: %g, length_mm: 200, element_mm: 20}" % centre
+    d = tmp_path / "arc"
+    cfg = load_config(ROOT / "configs" / "tiny.yaml", CLEAT_RUN + ["road.flat_length_m=0.4", arc])
+    _copy_upstream(run, d)
+    for st in ("build-mesh", "gen-road", "simulate"):
+        execute(BY_NAME[st], cfg, d, force=True)
+    with h5py.File(d / "mesh.h5") as f:
+        theta_c = float(f.attrs["refine_arc_centre_rad"])
+        R_o = 0.5 * float(f.attrs["outer_diameter_m"])
+        assert int(f.attrs["circumferential_elements"]) > 24
+    with h5py.File(d / "sim.h5") as f:
+        x, phi = f["history/x_m"][()], f["history/rim_angle_rad"][()]
+        meta = json.loads(f.attrs["meta_json"])
+    turned = np.interp(centre, x, phi) - np.interp(0.0, x, phi, left=phi[0])
+    assert turned == pytest.approx(theta_c, abs=0.1 * 0.2 / R_o)
+    # the run's own record of where the arc met the road: the cleat's centre, within the
+    # placement's radius estimate (0.98 x outer radius against this run's free-rolling one)
+    assert meta["refine_arc_centre_travel_m"] == pytest.approx(centre, abs=0.02)
+    assert meta["refine_arc_half_length_m"] == pytest.approx(0.1, rel=0.03)

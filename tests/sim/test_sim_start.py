@@ -52,3 +52,48 @@ def test_footprint_nodes_start_at_rest_and_give_the_free_rolling_radius():
     assert np.all(np.abs(vel[inner, 2]) < 1e-9)
     assert np.all(np.abs(vel[mid, 0]) < 0.02 * v)
     assert start.free_rolling_radius(xf, t, tread, road - 0.1, 0.0) != start.free_rolling_radius(xf, t, tread, road, 0.0)
+
+
+def test_tangent_on_unequal_sectors_is_exact_for_a_turned_circle():
+    """Independent: for a rigidly turned circle d(chi)/d(theta) = -e_y x x at every node, also
+    where the sector lengths change (the refined arc's grading); the uniform formula would be
+    O(h+ - h-) off there."""
+    from tirerr_cli.mesh.sectors import refined_angles
+
+    th = refined_angles(48, 1.65, 0.5, 0.02, growth=1.3)
+    r = np.array([0.30, 0.35, 0.37])
+    x = np.stack([np.sin(th)[:, None] * r, np.broadcast_to([0.0, 0.01, 0.02], (len(th), 3)),
+                  -np.cos(th)[:, None] * r], axis=2).reshape(-1, 3)
+    t = start.sector_tangent(x, len(th), 3, th)
+    rigid = np.stack([x[:, 2], np.zeros(len(x)), -x[:, 0]], axis=1)
+    np.testing.assert_allclose(t, -rigid, atol=1e-13)
+    # equal angles through the general weights agree with the equal-sector formula
+    x0, n, p = _ring()
+    np.testing.assert_allclose(start.sector_tangent(x0, n, p, 2 * np.pi * np.arange(n) / n),
+                               start.sector_tangent(x0, n, p), atol=1e-14)
+    with pytest.raises(ValueError):
+        start.sector_tangent(x, len(th), 3, th[:-1])
+    # the sector at the bottom: the base sector there
+    assert start.bottom_sector_angle(th) == pytest.approx(2 * np.pi / 48, rel=0.05)
+    assert start.bottom_sector_angle(2 * np.pi * np.arange(60) / 60) == pytest.approx(2 * np.pi / 60, rel=1e-12)
+
+
+def test_a_cleat_outside_the_refined_arc_is_reported(caplog):
+    """simulate's check of tyre.mesh.refine_arc against the road (sim/stage.py): the arc's
+    travel scales with the run's free-rolling radius over the one it was placed with."""
+    import logging
+    from types import SimpleNamespace
+
+    from tirerr_cli.sim.stage import SimulationRun
+
+    mesh_attrs = dict(refined_arc=True, refine_arc_centre_travel_m=0.6125, refine_arc_rolling_radius_m=0.36,
+                      refine_arc_length_m=0.2, outer_diameter_m=0.74)
+    for cleat_start, warned in ((0.60, False), (0.40, True)):
+        sr = SimpleNamespace(mesh=SimpleNamespace(attrs=mesh_attrs), meta={},
+                             road=SimpleNamespace(attrs=dict(cleat_start_m=cleat_start, cleat_width_m=0.025)))
+        caplog.clear()
+        with caplog.at_level(logging.WARNING, logger="tirerr"):
+            SimulationRun._check_refined_arc(sr, 0.3672)
+        assert sr.meta["refine_arc_centre_travel_m"] == pytest.approx(0.6125 * 0.3672 / 0.36, rel=1e-12)
+        assert sr.meta["refine_arc_half_length_m"] == pytest.approx(0.1 * 0.3672 / 0.37, rel=1e-12)
+        assert ("refine_arc" in caplog.text) == warned

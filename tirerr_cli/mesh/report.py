@@ -78,7 +78,9 @@ def view3d_figure(f: h5py.File, fraction: float = 0.75):
     n = int(f.attrs["circumferential_elements"])
     per = len(hexes) // n
     sector = np.arange(len(hexes)) // per
-    keep = sector < max(1, int(round(fraction * n)))  # cut away a quarter to show the section
+    # cut away a quarter of the circumference (by angle: a refined arc has unequal sectors)
+    th = f["sector_angles_rad"][()] if "sector_angles_rad" in f else 2 * np.pi * np.arange(n) / n
+    keep = th[sector] < max(th[1], fraction * 2 * np.pi)
     faces, owner = boundary_faces(hexes, keep)
     # back-face culling: matplotlib sorts polygons by depth only, so hidden faces would show
     # through; keep faces whose outward normal (away from the owning hexahedron) faces the camera
@@ -143,7 +145,11 @@ def section(cfg, run_dir: Path, fig_dir: Path):
         if "rim_width_m" in a:
             dims.append(["measuring rim width (in)", float(a["rim_width_m"] / 0.0254), ""])
         qrows = [
-            ["hexahedra", len(comp)], ["sectors", int(a["circumferential_elements"])],
+            ["hexahedra", len(comp)], ["sectors", int(a["circumferential_elements"])
+                                        if not a.get("refined_arc", False) else
+                                        f"{int(a['circumferential_elements'])} ({int(a['base_circumferential_elements'])} "
+                                        f"base, an arc of {a['refine_arc_length_m'] * 1e3:g} mm in "
+                                        f"{a['refine_arc_element_m'] * 1e3:g} mm elements)"],
             ["section quadrilaterals", int(f["section/quads"].shape[0])],
             ["smallest scaled corner Jacobian (1 = cube)", float(a["min_scaled_jacobian"])],
             ["largest aspect ratio", float(a["max_aspect_ratio"])],

@@ -2,7 +2,8 @@
 the paper's Fig. 1b).
 
 Axes (CONTRACT mesh.h5): origin at the axle centre, y along the axle, x forward, z up.
-Sector k spans the angle theta in [k, k+1] * 2 pi / n; a section point (r, y) at angle theta is
+Sector k spans the angle theta in [theta_k, theta_k+1] (equal sectors: theta_k = 2 pi k / n;
+mesh/sectors.py refines one arc); a section point (r, y) at angle theta is
 (x, y, z) = (r sin theta, y, -r cos theta), so theta = 0 is the bottom (the contact patch) and
 theta grows towards +x. Node id = k * N_section + p (section node p in sector plane k).
 
@@ -19,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .section import Section
+from .sectors import equal_angles
 
 
 @dataclass
@@ -35,12 +37,13 @@ class Mesh3D:
     tread_faces: np.ndarray = None  # (F, 4), right-hand normal out of the material (to the road)
     n_sectors: int = 0
     n_section_nodes: int = 0
+    theta_rad: np.ndarray = None  # (n_sectors,) angle of each sector plane, increasing in [0, 2 pi)
 
 
-def sector_points(section: Section, n: int) -> np.ndarray:
+def sector_points(section: Section, theta_rad: np.ndarray) -> np.ndarray:
     r = section.nodes_mm[:, 0] * 1e-3
     y = section.nodes_mm[:, 1] * 1e-3
-    th = 2.0 * np.pi * np.arange(n) / n
+    th = np.asarray(theta_rad, dtype=float)
     x = np.sin(th)[:, None] * r[None, :]
     z = -np.cos(th)[:, None] * r[None, :]
     return np.stack([x, np.broadcast_to(y, x.shape), z], axis=2).reshape(-1, 3)
@@ -94,11 +97,17 @@ def cord_directions(nodes: np.ndarray, quads: np.ndarray, angle_deg: float) -> n
     return d / np.linalg.norm(d, axis=1, keepdims=True)
 
 
-def revolve(section: Section, n: int, angles_deg: dict[str, float] | None = None) -> Mesh3D:
-    """The 3D mesh: `n` sectors; cord directions from `angles_deg` (layer -> angle from the
+def revolve(section: Section, n: int, angles_deg: dict[str, float] | None = None,
+            theta_rad: np.ndarray | None = None) -> Mesh3D:
+    """The 3D mesh: `n` equal sectors, or the sector planes at `theta_rad` (increasing in
+    [0, 2 pi), mesh/sectors.py); cord directions from `angles_deg` (layer -> angle from the
     circumferential direction; layers without an angle get no direction array)."""
+    theta = equal_angles(n) if theta_rad is None else np.asarray(theta_rad, dtype=float)
+    if len(theta) < 3 or np.any(np.diff(theta) <= 0) or theta[0] < 0 or theta[-1] >= 2.0 * np.pi:
+        raise ValueError("sector angles must increase strictly within [0, 2 pi), at least 3 of them")
+    n = len(theta)
     n2 = len(section.nodes_mm)
-    nodes = sector_points(section, n)
+    nodes = sector_points(section, theta)
     q = section.quads
     c0, c1 = _ring(q.ravel(), n, n2)
     c0 = c0.reshape(n, len(q), 4)
@@ -143,4 +152,5 @@ def revolve(section: Section, n: int, angles_deg: dict[str, float] | None = None
         tread_faces=tread,
         n_sectors=n,
         n_section_nodes=n2,
+        theta_rad=theta,
     )

@@ -121,8 +121,23 @@ class ConstructionCfg(Strict):
         return TURN_UP_HEIGHT_RATIO * section_height_mm
 
 
+class RefineArcCfg(Strict):
+    """One arc of the circumference with shorter elements (mesh/sectors.py): the tread arc that
+    meets a cleat. The arc is material: it is placed at the angle centre_travel_m / R_e ahead of
+    the contact patch, so it lies in the footprint when the axle has rolled centre_travel_m from
+    the rolling start (for a cleat: road.flat_length_m + half its width). simulate records where
+    the arc meets the road with the run's own free-rolling radius (refine_arc_centre_travel_m)."""
+
+    centre_travel_m: float = Field(ge=0, le=1000)  # travel from the rolling start at which the arc's centre is at the bottom
+    length_mm: float = Field(200.0, gt=0, le=2000)  # refined arc length at the outer radius (cleat width + enveloping + margin)
+    element_mm: float = Field(gt=0.5, le=100)  # circumferential element length in the arc, at the outer radius
+    growth: float = Field(1.3, gt=1.0, le=2.0)  # largest length ratio of neighbouring elements in the grading
+    rolling_radius_mm: float | None = Field(None, gt=50, le=2000)  # R_e for the placement; default 0.98 x the outer radius
+
+
 class MeshCfg(Strict):
-    circumferential_elements: int = Field(60, ge=12, le=2000)  # equal sectors of the revolved mesh
+    circumferential_elements: int = Field(60, ge=12, le=2000)  # sectors of the revolved mesh (equal, outside a refine_arc)
+    refine_arc: RefineArcCfg | None = None  # shorter elements over one arc (a cleat's); none: equal sectors
     tread_layers: int = Field(1, ge=1, le=20)  # element layers through tread + undertread
     sidewall_layers: int = Field(1, ge=1, le=20)  # element layers outside the carcass (sidewall; belt package in the crown)
     target_size_mm: float = Field(20.0, ge=1.0, le=100)  # element size along the contour

@@ -32,6 +32,7 @@ from .quality import hex_quality, hex_volumes, quad_areas
 from .revolve import Mesh3D, revolve
 from .schema import smeared_void_fraction
 from .section import Section, SectionError, build_section
+from .sectors import refined_angles
 from .size import parse_size
 
 log = logging.getLogger("tirerr")
@@ -155,13 +156,43 @@ def densities(cfg: Config, section: Section, mesh: Mesh3D, rubbers: dict, reinf:
     return rho, areal
 
 
+# a radial car tyre rolls freely about 2 % inside its unloaded radius (a third of a 15-20 mm
+# deflection); the run records where the arc actually met the road
+ROLLING_RADIUS_RATIO = 0.98
+
+
+def sector_angles(cfg: Config, section: Section) -> tuple[np.ndarray | None, float]:
+    """The sector planes' angles (None: equal sectors) and the refined arc's centre angle, not
+    reduced to one turn (NaN without an arc), mesh/sectors.py."""
+    ra = cfg.tyre.mesh.refine_arc
+    if ra is None:
+        return None, math.nan
+    n = cfg.tyre.mesh.circumferential_elements
+    R_o = 0.5 * section.info["outer_diameter_mm"] * 1e-3
+    R_e = ra.rolling_radius_mm * 1e-3 if ra.rolling_radius_mm else ROLLING_RADIUS_RATIO * R_o
+    base_mm = 2e3 * np.pi * R_o / n
+    key = "tyre.mesh.refine_arc"
+    if ra.element_mm >= base_mm:
+        raise ConfigError(f"{key}.element_mm = {ra.element_mm:g}: must be below the base sector length "
+                          f"{base_mm:.1f} mm (2 pi x outer radius / circumferential_elements {n})")
+    if ra.length_mm > 0.5 * 2e3 * np.pi * R_o:
+        raise ConfigError(f"{key}.length_mm = {ra.length_mm:g}: at most half the circumference "
+                          f"({1e3 * np.pi * R_o:.0f} mm)")
+    centre = ra.centre_travel_m / R_e
+    try:
+        return refined_angles(n, centre, ra.length_mm * 1e-3 / R_o, ra.element_mm * 1e-3 / R_o, ra.growth), centre
+    except ValueError as exc:
+        raise ConfigError(f"{key}: {exc}") from None
+
+
 def build(cfg: Config, rubbers: dict, reinf: dict) -> dict:
     """Everything mesh.h5 holds, as arrays and numbers (no file I/O)."""
     t0 = time.perf_counter()
     section = make_section(cfg)
     layers = [k for k, v in section.cords.items() if len(v)]
     angles = cord_angles(cfg, reinf, layers)
-    mesh = revolve(section, cfg.tyre.mesh.circumferential_elements, angles)
+    theta, arc_centre_rad = sector_angles(cfg, section)
+    mesh = revolve(section, cfg.tyre.mesh.circumferential_elements, angles, theta)
     q = hex_quality(mesh.nodes_m, mesh.hex)
     if q.n_inverted:
         e = q.first_inverted
@@ -176,7 +207,8 @@ def build(cfg: Config, rubbers: dict, reinf: dict) -> dict:
     mems = membrane_table(mesh.nodes_m, mesh.membranes, areal)
     total = sum(v["mass_kg"] for v in comps.values()) + sum(v["mass_kg"] for v in mems.values())
     return dict(section=section, mesh=mesh, quality=q, volumes=vol, rho=rho, areal=areal, components=comps,
-                membranes=mems, mass_kg=total, angles=angles, build_s=time.perf_counter() - t0)
+                membranes=mems, mass_kg=total, angles=angles, arc_centre_rad=float(np.mod(arc_centre_rad, 2.0 * np.pi)),
+                arc_centre_unwrapped_rad=arc_centre_rad, build_s=time.perf_counter() - t0)
 
 
 KEY_SECTION = "tyre.mesh.section_file"
@@ -202,6 +234,7 @@ def write(f: h5py.File, b: dict, cfg: Config) -> None:
         d.attrs["angle_deg"] = b["angles"][layer]
         d.attrs["areal_density_kg_m2"] = b["areal"][layer]
         g.create_dataset(f"{layer}_direction", data=m.directions[layer])
+    f.create_dataset("sector_angles_rad", data=m.theta_rad)
     st = f.create_group("sets")
     st.create_dataset("bead_nodes", data=m.bead_nodes.astype(np.int64))
     st.create_dataset("inner_faces", data=m.inner_faces.astype(np.int64))
@@ -244,6 +277,15 @@ def write(f: h5py.File, b: dict, cfg: Config) -> None:
     a["min_scaled_jacobian"] = q.min_corner_jacobian
     a["dt_estimate_s"] = q.dt_estimate_s
     a["circumferential_elements"] = m.n_sectors
+    a["base_circumferential_elements"] = cfg.tyre.mesh.circumferential_elements
+    a["refined_arc"] = cfg.tyre.mesh.refine_arc is not None
+    if cfg.tyre.mesh.refine_arc is not None:
+        ra = cfg.tyre.mesh.refine_arc
+        a["refine_arc_centre_rad"] = b["arc_centre_rad"]
+        a["refine_arc_element_m"] = ra.element_mm * 1e-3
+        a["refine_arc_length_m"] = ra.length_mm * 1e-3
+        a["refine_arc_centre_travel_m"] = ra.centre_travel_m
+        a["refine_arc_rolling_radius_m"] = ra.centre_travel_m / b["arc_centre_unwrapped_rad"] if ra.centre_travel_m > 0 else math.nan
     a["section_nodes"] = m.n_section_nodes
     a["belt_angles_deg"] = [b["angles"].get("belt_1", math.nan), b["angles"].get("belt_2", math.nan)]
     a["source"] = "section_file" if cfg.tyre.mesh.section_file else "generated"

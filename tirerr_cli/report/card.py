@@ -145,8 +145,10 @@ def summary_card(cfg, run_dir: Path, anchors: dict[str, str]) -> str | None:
     if cfg.road.profile != "flat":
         surface += f", road seed {res.get('road_seed', cfg.road.seed)}"
     rows = [
-        ("tyre", f"{html.escape(cfg.tyre.size)}, {m.circumferential_elements} sectors, tread "
-                 f"{m.tread_layers} / sidewall {m.sidewall_layers} element layer(s)"),
+        ("tyre", f"{html.escape(cfg.tyre.size)}, {m.circumferential_elements} sectors"
+                 + (f" with an arc of {m.refine_arc.length_mm:g} mm in {m.refine_arc.element_mm:g} mm elements "
+                    f"meeting the road at {m.refine_arc.centre_travel_m:g} m" if m.refine_arc else "")
+                 + f", tread {m.tread_layers} / sidewall {m.sidewall_layers} element layer(s)"),
         ("load", f"wheel load {_num('wheel_load_n', res.get('wheel_load_n'), '{:.0f}')} N; mean road "
                  f"force over the window {_num('fz_n', res.get('fz_n'), '{:.1f}')} N (every CRR divides by "
                  f"it); static {_num('fz_static_n', res.get('fz_static_n'), '{:.1f}')} N"),

@@ -117,8 +117,8 @@ def load_mesh(path: Path) -> TyreMesh:
             mass_kg=float(f.attrs["mass_kg"]),
             # the mesh stage's per-component densities (the bead bundle's steel-filled one) are a
             # dataset; the tyre model reads them with the attributes
-            attrs={**dict(f.attrs), **({"component_density_kg_m3": f["component_density_kg_m3"][()]}
-                                       if "component_density_kg_m3" in f else {})},
+            attrs={**dict(f.attrs), **{k: f[k][()] for k in ("component_density_kg_m3", "sector_angles_rad")
+                                       if k in f}},
         )
 
 

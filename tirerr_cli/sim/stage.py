@@ -97,6 +97,13 @@ class SimulationRun:
                     f"{est['dt']:.3g} s): lower target_dt_s or leave it unset")
             self.meta["added_mass_fraction"] = float(ms["added_fraction"])
             self.meta["added_mass_by_group"] = {k: float(v) for k, v in ms["by_group"].items()}
+            if bool(self.mesh.attrs.get("refined_arc", False)) and phase.name == "inflate":
+                # the short elements set the step, so the mass lands on the refined arc: the
+                # tread that meets the cleat (quick-start cleat, 8 mm arc: 6.6 % of the tyre's
+                # mass there moved the Fx peak by 13 %)
+                log.warning("simulation.target_dt_s = %g s adds %.1f %% of the tyre's mass, most of it on "
+                            "the refined arc (tyre.mesh.refine_arc) that meets the obstacle; leave "
+                            "target_dt_s unset for a cleat run", target, 100 * ms["added_fraction"])
             m.set_dt(target)
         else:
             self.meta.setdefault("added_mass_fraction", 0.0)
@@ -302,7 +309,9 @@ class SimulationRun:
         fp = float(np.ptp(x[tn[inside], 0])) if inside.any() else 0.0
         # the extent of the touching nodes is a lower bound: each edge of the true patch lies
         # somewhere before the next (free) node, so the patch is fp .. fp + 2 s long
-        spacing = 2.0 * np.pi * R_l / self.cfg.tyre.mesh.circumferential_elements
+        theta = self.mesh.attrs.get("sector_angles_rad")
+        spacing = R_l * (start.bottom_sector_angle(np.asarray(theta)) if theta is not None
+                         else 2.0 * np.pi / self.cfg.tyre.mesh.circumferential_elements)
         self.meta.update({k: float(val) for k, val in ld.items()})
         self.meta.update(
             loaded_radius_m=R_l, static_deflection_m=delta, static_contact_force_n=fz_contact,
@@ -319,7 +328,7 @@ class SimulationRun:
         n_sec = int(self.mesh.attrs.get("circumferential_elements", 0))
         n_2d = int(self.mesh.attrs.get("section_nodes", 0))
         if n_sec > 0 and n_2d > 0 and n_sec * n_2d == x.shape[0]:
-            self._tangent = start.sector_tangent(x, n_sec, n_2d)
+            self._tangent = start.sector_tangent(x, n_sec, n_2d, theta)
             R_e = start.free_rolling_radius(x, self._tangent, tn, road_z, float(st["rb_xc"][0, 0]))
         if not np.isfinite(R_e) or not (0.5 * R_l < R_e < 1.5 * R_u):
             log.warning("rolling start: no revolved mesh or no footprint; a rigid spin at the loaded "
@@ -328,10 +337,31 @@ class SimulationRun:
             R_e = R_l + delta / 3.0
         self.meta["rolling_start"] = "steady_rolling" if self._tangent is not None else "rigid_spin"
         self.fac.rolling_radius_m = R_e
+        self._check_refined_arc(R_e)
         self.meta["initial_rolling_radius_m"] = R_e
         self.meta["phase"] = "roll"
         self.meta["roll_start"] = True
         return st
+
+    def _check_refined_arc(self, R_e: float) -> None:
+        """Where the mesh's refined arc (tyre.mesh.refine_arc) meets the road with this run's
+        free-rolling radius; a warning when a cleat lies outside it."""
+        a = self.mesh.attrs
+        if not bool(a.get("refined_arc", False)) or not np.isfinite(float(a.get("refine_arc_rolling_radius_m", np.nan))):
+            return
+        s = float(a["refine_arc_centre_travel_m"]) * R_e / float(a["refine_arc_rolling_radius_m"])
+        half = 0.5 * float(a["refine_arc_length_m"]) * R_e / (0.5 * float(a["outer_diameter_m"]))
+        self.meta["refine_arc_centre_travel_m"] = s
+        self.meta["refine_arc_half_length_m"] = half
+        ra = self.road.attrs
+        if "cleat_start_m" in ra:
+            c0 = float(ra["cleat_start_m"])
+            c1 = c0 + float(ra["cleat_width_m"])
+            if c0 < s - half or c1 > s + half:
+                log.warning("tyre.mesh.refine_arc: the refined arc meets the road over %.3f-%.3f m of travel "
+                            "(free-rolling radius %.1f mm), the cleat lies at %.3f-%.3f m: set centre_travel_m "
+                            "to the cleat's centre (%.4f m) or lengthen the arc", s - half, s + half, R_e * 1e3,
+                            c0, c1, 0.5 * (c0 + c1))
 
     def _start_rolling(self, m, st):
         """Superpose translation at v and spin v/R on the loaded state; reset the chassis to

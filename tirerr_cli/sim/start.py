@@ -15,6 +15,12 @@ the sector planes k,
 
 is d(chi)/d(theta), exact (T = -e_y x x, so that -w T = w e_y x x) wherever the shape is a rigidly
 turned circle, so away from the footprint the start is the rigid spin; in the footprint T follows the flattened tread.
+On unequal sectors (a refined arc, mesh/sectors.py) with steps h- behind and h+ ahead the
+three-point weights a x_{k-1} + b x_k + c x_{k+1} are the ones exact for 1, cos and sin:
+
+    c = 1 / (sin h+ + sin h- * s+^2 / s-^2),  a = -c s+^2 / s-^2,  b = -a - c,  s+- = sin(h+- / 2)
+
+which are the formula above when h- = h+.
 Footprint nodes are at rest on the road in free rolling, v - w T_x = 0, which gives the
 free-rolling radius R_e = T_x at the footprint centre (for a belted tyre it lies between the
 loaded and the unloaded radius: the belt hardly stretches as it flattens) and w = v / R_e.
@@ -25,13 +31,26 @@ from __future__ import annotations
 import numpy as np
 
 
-def sector_tangent(x: np.ndarray, n_sectors: int, n_section: int) -> np.ndarray:
-    """d(chi)/d(theta) per node of a revolved mesh (node id = k * n_section + p), periodic in k."""
+def sector_tangent(x: np.ndarray, n_sectors: int, n_section: int,
+                   theta_rad: np.ndarray | None = None) -> np.ndarray:
+    """d(chi)/d(theta) per node of a revolved mesh (node id = k * n_section + p), periodic in k;
+    `theta_rad`: the sector planes' angles (None: equal sectors)."""
     if x.shape[0] != n_sectors * n_section:
         raise ValueError(f"{x.shape[0]} nodes is not {n_sectors} sectors x {n_section} section nodes")
     xs = x.reshape(n_sectors, n_section, 3)
-    dth = 2.0 * np.pi / n_sectors
-    t = (np.roll(xs, -1, axis=0) - np.roll(xs, 1, axis=0)) / (2.0 * np.sin(dth))
+    if theta_rad is None:
+        dth = 2.0 * np.pi / n_sectors
+        return ((np.roll(xs, -1, axis=0) - np.roll(xs, 1, axis=0)) / (2.0 * np.sin(dth))).reshape(-1, 3)
+    th = np.asarray(theta_rad, dtype=float)
+    if th.shape != (n_sectors,):
+        raise ValueError(f"{th.size} sector angles for {n_sectors} sectors")
+    h_ahead = np.mod(np.roll(th, -1) - th, 2.0 * np.pi)
+    h_behind = np.mod(th - np.roll(th, 1), 2.0 * np.pi)
+    r = (np.sin(0.5 * h_ahead) / np.sin(0.5 * h_behind)) ** 2
+    c = 1.0 / (np.sin(h_ahead) + np.sin(h_behind) * r)
+    a = -c * r
+    b = -a - c
+    t = a[:, None, None] * np.roll(xs, 1, axis=0) + b[:, None, None] * xs + c[:, None, None] * np.roll(xs, -1, axis=0)
     return t.reshape(-1, 3)
 
 
@@ -58,3 +77,13 @@ def steady_rolling_velocity(x: np.ndarray, v_static: np.ndarray, centre: np.ndar
     rigid = np.stack([r[:, 2], np.zeros(len(r)), -r[:, 0]], axis=1)  # e_y x r
     vel[rigid_nodes] = v_static[rigid_nodes] + np.array([speed_m_s, 0.0, 0.0]) + omega * rigid
     return vel
+
+
+def bottom_sector_angle(theta_rad: np.ndarray) -> float:
+    """The sector angle at the contact patch (theta = 0): the mean of the two sectors that meet at
+    the sector plane nearest the bottom."""
+    th = np.asarray(theta_rad, dtype=float)
+    k = int(np.argmin(np.minimum(th, 2.0 * np.pi - th)))
+    ahead = np.mod(th[(k + 1) % len(th)] - th[k], 2.0 * np.pi)
+    behind = np.mod(th[k] - th[k - 1], 2.0 * np.pi)
+    return 0.5 * float(ahead + behind)
