@@ -227,4 +227,5 @@ def test_refined_arc_is_in_the_footprint_when_the_axle_reaches_the_cleat(upstrea
     # the run's own record of where the arc met the road: the cleat's centre, within the
     # placement's radius estimate (0.98 x outer radius against this run's free-rolling one)
     assert meta["refine_arc_centre_travel_m"] == pytest.approx(centre, abs=0.02)
+    assert meta["rolling_start"] == "steady_rolling"
     assert meta["refine_arc_half_length_m"] == pytest.approx(0.1, rel=0.03)

@@ -97,3 +97,33 @@ def test_a_cleat_outside_the_refined_arc_is_reported(caplog):
         assert sr.meta["refine_arc_centre_travel_m"] == pytest.approx(0.6125 * 0.3672 / 0.36, rel=1e-12)
         assert sr.meta["refine_arc_half_length_m"] == pytest.approx(0.1 * 0.3672 / 0.37, rel=1e-12)
         assert ("refine_arc" in caplog.text) == warned
+
+
+def test_revolved_tangent_reads_the_meshs_sector_angles():
+    """simulate's tangent comes from mesh.h5's own layout: on a refined arc the unequal angles
+    (the equal-sector formula would be far off there), None for a mesh that is not revolved."""
+    from tirerr_cli.mesh.sectors import refined_angles
+
+    th = refined_angles(48, 1.65, 0.5, 0.02)
+    r = np.array([0.30, 0.37])
+    x = np.stack([np.sin(th)[:, None] * r, np.zeros((len(th), 2)), -np.cos(th)[:, None] * r], axis=2).reshape(-1, 3)
+    t = start.revolved_tangent(x, dict(circumferential_elements=len(th), section_nodes=2, sector_angles_rad=th))
+    np.testing.assert_allclose(t, -np.stack([x[:, 2], np.zeros(len(x)), -x[:, 0]], axis=1), atol=1e-13)
+    assert start.revolved_tangent(x, dict(circumferential_elements=len(th) + 1, section_nodes=2)) is None
+
+
+def test_free_rolling_radius_with_two_planes_astride_the_footprint():
+    """No sector plane at the bottom (two straddle the footprint's middle): R_e from the nodes
+    nearest the middle, not NaN (which fell back to the rigid spin on a refined arc)."""
+    th = 2 * np.pi * (np.arange(48) + 0.4) / 48  # planes at -0.6 and +0.4 sectors from the bottom
+    r = np.array([0.37])
+    x = np.stack([np.sin(th)[:, None] * r, np.zeros((48, 1)), -np.cos(th)[:, None] * r], axis=2).reshape(-1, 3)
+    R_l = 0.37 * np.cos(0.9 * 2 * np.pi / 48)  # only the two planes next to the bottom touch
+    xf = x.copy()
+    xf[xf[:, 2] < -R_l, 2] = -R_l
+    t = start.sector_tangent(xf, 48, 1)
+    tread = np.arange(48)
+    touch = tread[xf[:, 2] <= -R_l + 1e-9]
+    assert len(touch) == 2
+    R_e = start.free_rolling_radius(xf, t, tread, np.full(48, -R_l), 0.0)
+    assert R_e == pytest.approx(np.mean(t[touch, 0]), rel=1e-12)

@@ -131,12 +131,12 @@ class RefineArcCfg(Strict):
     centre_travel_m: float = Field(ge=0, le=1000)  # travel from the rolling start at which the arc's centre is at the bottom
     length_mm: float = Field(200.0, gt=0, le=2000)  # refined arc length at the outer radius (cleat width + enveloping + margin)
     element_mm: float = Field(gt=0.5, le=100)  # circumferential element length in the arc, at the outer radius
-    growth: float = Field(1.3, gt=1.0, le=2.0)  # largest length ratio of neighbouring elements in the grading
+    growth: float = Field(1.3, ge=1.01, le=2.0)  # largest length ratio of neighbouring elements in the grading
     rolling_radius_mm: float | None = Field(None, gt=50, le=2000)  # R_e for the placement; default 0.98 x the outer radius
 
 
 class MeshCfg(Strict):
-    circumferential_elements: int = Field(60, ge=12, le=2000)  # sectors of the revolved mesh (equal, outside a refine_arc)
+    circumferential_elements: int = Field(60, ge=12, le=2000)  # equal sectors of the revolved mesh (the base count outside a refine_arc)
     refine_arc: RefineArcCfg | None = None  # shorter elements over one arc (a cleat's); none: equal sectors
     tread_layers: int = Field(1, ge=1, le=20)  # element layers through tread + undertread
     sidewall_layers: int = Field(1, ge=1, le=20)  # element layers outside the carcass (sidewall; belt package in the crown)

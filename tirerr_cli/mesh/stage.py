@@ -45,7 +45,9 @@ CONVENTIONS = (
     "meridional direction oriented to +y. sets/inner_faces: right-hand normal points into the tyre "
     "material (away from the air cavity; the pressure load is along it). sets/tread_faces: normal out "
     "of the material (to the road). sets/bead_nodes: nodes on the bead seat and flange-contact faces. "
-    "bead: solid region (steel bundle in rubber), no membrane."
+    "bead: solid region (steel bundle in rubber), no membrane. sector_angles_rad: the angle theta of each "
+    "sector plane k (node id = k * section_nodes + p), increasing; unequal where tyre.mesh.refine_arc refines "
+    "an arc."
 )
 
 
@@ -161,12 +163,13 @@ def densities(cfg: Config, section: Section, mesh: Mesh3D, rubbers: dict, reinf:
 ROLLING_RADIUS_RATIO = 0.98
 
 
-def sector_angles(cfg: Config, section: Section) -> tuple[np.ndarray | None, float]:
-    """The sector planes' angles (None: equal sectors) and the refined arc's centre angle, not
-    reduced to one turn (NaN without an arc), mesh/sectors.py."""
+def sector_angles(cfg: Config, section: Section) -> tuple[np.ndarray | None, float, float]:
+    """The sector planes' angles (None: equal sectors), the refined arc's centre angle, not
+    reduced to one turn, and the rolling radius that placed it (NaN without an arc),
+    mesh/sectors.py."""
     ra = cfg.tyre.mesh.refine_arc
     if ra is None:
-        return None, math.nan
+        return None, math.nan, math.nan
     n = cfg.tyre.mesh.circumferential_elements
     R_o = 0.5 * section.info["outer_diameter_mm"] * 1e-3
     R_e = ra.rolling_radius_mm * 1e-3 if ra.rolling_radius_mm else ROLLING_RADIUS_RATIO * R_o
@@ -180,9 +183,10 @@ def sector_angles(cfg: Config, section: Section) -> tuple[np.ndarray | None, flo
                           f"({1e3 * np.pi * R_o:.0f} mm)")
     centre = ra.centre_travel_m / R_e
     try:
-        return refined_angles(n, centre, ra.length_mm * 1e-3 / R_o, ra.element_mm * 1e-3 / R_o, ra.growth), centre
+        th = refined_angles(n, centre, ra.length_mm * 1e-3 / R_o, ra.element_mm * 1e-3 / R_o, ra.growth)
     except ValueError as exc:
         raise ConfigError(f"{key}: {exc}") from None
+    return th, centre, R_e
 
 
 def build(cfg: Config, rubbers: dict, reinf: dict) -> dict:
@@ -191,8 +195,11 @@ def build(cfg: Config, rubbers: dict, reinf: dict) -> dict:
     section = make_section(cfg)
     layers = [k for k, v in section.cords.items() if len(v)]
     angles = cord_angles(cfg, reinf, layers)
-    theta, arc_centre_rad = sector_angles(cfg, section)
-    mesh = revolve(section, cfg.tyre.mesh.circumferential_elements, angles, theta)
+    theta, arc_centre_rad, arc_radius_m = sector_angles(cfg, section)
+    try:
+        mesh = revolve(section, cfg.tyre.mesh.circumferential_elements, angles, theta)
+    except ValueError as exc:  # sector angles that refined_angles should never give
+        raise ConfigError(f"tyre.mesh.refine_arc: {exc}") from None
     q = hex_quality(mesh.nodes_m, mesh.hex)
     if q.n_inverted:
         e = q.first_inverted
@@ -208,7 +215,7 @@ def build(cfg: Config, rubbers: dict, reinf: dict) -> dict:
     total = sum(v["mass_kg"] for v in comps.values()) + sum(v["mass_kg"] for v in mems.values())
     return dict(section=section, mesh=mesh, quality=q, volumes=vol, rho=rho, areal=areal, components=comps,
                 membranes=mems, mass_kg=total, angles=angles, arc_centre_rad=float(np.mod(arc_centre_rad, 2.0 * np.pi)),
-                arc_centre_unwrapped_rad=arc_centre_rad, build_s=time.perf_counter() - t0)
+                arc_rolling_radius_m=arc_radius_m, build_s=time.perf_counter() - t0)
 
 
 KEY_SECTION = "tyre.mesh.section_file"
@@ -285,7 +292,7 @@ def write(f: h5py.File, b: dict, cfg: Config) -> None:
         a["refine_arc_element_m"] = ra.element_mm * 1e-3
         a["refine_arc_length_m"] = ra.length_mm * 1e-3
         a["refine_arc_centre_travel_m"] = ra.centre_travel_m
-        a["refine_arc_rolling_radius_m"] = ra.centre_travel_m / b["arc_centre_unwrapped_rad"] if ra.centre_travel_m > 0 else math.nan
+        a["refine_arc_rolling_radius_m"] = b["arc_rolling_radius_m"]
     a["section_nodes"] = m.n_section_nodes
     a["belt_angles_deg"] = [b["angles"].get("belt_1", math.nan), b["angles"].get("belt_2", math.nan)]
     a["source"] = "section_file" if cfg.tyre.mesh.section_file else "generated"

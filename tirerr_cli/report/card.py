@@ -145,7 +145,7 @@ def summary_card(cfg, run_dir: Path, anchors: dict[str, str]) -> str | None:
     if cfg.road.profile != "flat":
         surface += f", road seed {res.get('road_seed', cfg.road.seed)}"
     rows = [
-        ("tyre", f"{html.escape(cfg.tyre.size)}, {m.circumferential_elements} sectors"
+        ("tyre", f"{html.escape(cfg.tyre.size)}, {m.circumferential_elements} {'base ' if m.refine_arc else ''}sectors"
                  + (f" with an arc of {m.refine_arc.length_mm:g} mm in {m.refine_arc.element_mm:g} mm elements "
                     f"meeting the road at {m.refine_arc.centre_travel_m:g} m" if m.refine_arc else "")
                  + f", tread {m.tread_layers} / sidewall {m.sidewall_layers} element layer(s)"),

@@ -97,7 +97,8 @@ class SimulationRun:
                     f"{est['dt']:.3g} s): lower target_dt_s or leave it unset")
             self.meta["added_mass_fraction"] = float(ms["added_fraction"])
             self.meta["added_mass_by_group"] = {k: float(v) for k, v in ms["by_group"].items()}
-            if bool(self.mesh.attrs.get("refined_arc", False)) and phase.name == "inflate":
+            if bool(self.mesh.attrs.get("refined_arc", False)) and not getattr(self, "_arc_mass_warned", False):
+                self._arc_mass_warned = True  # once a run, whichever phase builds the first model
                 # the short elements set the step, so the mass lands on the refined arc: the
                 # tread that meets the cleat (quick-start cleat, 8 mm arc: 6.6 % of the tyre's
                 # mass there moved the Fx peak by 13 %)
@@ -310,7 +311,7 @@ class SimulationRun:
         # the extent of the touching nodes is a lower bound: each edge of the true patch lies
         # somewhere before the next (free) node, so the patch is fp .. fp + 2 s long
         theta = self.mesh.attrs.get("sector_angles_rad")
-        spacing = R_l * (start.bottom_sector_angle(np.asarray(theta)) if theta is not None
+        spacing = R_l * (start.bottom_sector_angle(theta) if theta is not None
                          else 2.0 * np.pi / self.cfg.tyre.mesh.circumferential_elements)
         self.meta.update({k: float(val) for k, val in ld.items()})
         self.meta.update(
@@ -325,10 +326,8 @@ class SimulationRun:
         # where the mesh is not a revolved one
         self._tangent = None
         R_e = float("nan")
-        n_sec = int(self.mesh.attrs.get("circumferential_elements", 0))
-        n_2d = int(self.mesh.attrs.get("section_nodes", 0))
-        if n_sec > 0 and n_2d > 0 and n_sec * n_2d == x.shape[0]:
-            self._tangent = start.sector_tangent(x, n_sec, n_2d, theta)
+        self._tangent = start.revolved_tangent(x, self.mesh.attrs)
+        if self._tangent is not None:
             R_e = start.free_rolling_radius(x, self._tangent, tn, road_z, float(st["rb_xc"][0, 0]))
         if not np.isfinite(R_e) or not (0.5 * R_l < R_e < 1.5 * R_u):
             log.warning("rolling start: no revolved mesh or no footprint; a rigid spin at the loaded "

@@ -54,17 +54,33 @@ def sector_tangent(x: np.ndarray, n_sectors: int, n_section: int,
     return t.reshape(-1, 3)
 
 
+def revolved_tangent(x: np.ndarray, mesh_attrs: dict) -> np.ndarray | None:
+    """sector_tangent on a mesh.h5's own sector layout (its sector count, section nodes and
+    sector angles, unequal on a refined arc); None when the mesh is not a revolved one."""
+    n_sec = int(mesh_attrs.get("circumferential_elements", 0))
+    n_2d = int(mesh_attrs.get("section_nodes", 0))
+    if n_sec <= 0 or n_2d <= 0 or n_sec * n_2d != x.shape[0]:
+        return None
+    return sector_tangent(x, n_sec, n_2d, mesh_attrs.get("sector_angles_rad"))
+
+
 def free_rolling_radius(x: np.ndarray, tangent: np.ndarray, tread_nodes: np.ndarray,
                         road_z: np.ndarray, centre_x: float, touch_tol_m: float = 0.2e-3) -> float:
-    """R_e = mean T_x of the touching tread nodes in the middle half of the footprint (NaN when
-    none touch). `road_z`: road height under each tread node."""
+    """R_e = mean T_x of the touching tread nodes in the middle half of the footprint, or of those
+    nearest its middle when none lies in it (NaN when none touch). `road_z`: road height under
+    each tread node."""
     xt = x[tread_nodes]
     touch = xt[:, 2] <= road_z + touch_tol_m
     if not touch.any():
         return float("nan")
     dx = xt[touch, 0] - centre_x
     a, b = float(dx.min()), float(dx.max())
-    mid = np.abs(dx - 0.5 * (a + b)) <= 0.25 * (b - a) + 1e-12
+    off = np.abs(dx - 0.5 * (a + b))
+    mid = off <= 0.25 * (b - a) + 1e-12
+    if not mid.any():
+        # two sector planes in the footprint, one each side of its middle (no plane on the
+        # bottom): the nodes nearest the middle
+        mid = off <= off.min() + 1e-9
     return float(np.mean(tangent[tread_nodes[touch][mid], 0]))
 
 
