@@ -87,3 +87,18 @@ def test_bad_sweep_file_exit_2(tmp_path):
                                   "grid": {"vehicle.speed_kmh": [-30]}}))
     res = runner.invoke(app, ["sweep", str(sw)])
     assert res.exit_code == 2 and "vehicle.speed_kmh" in res.output
+
+
+def test_history_overlay_without_any_sim_h5_draws_no_figure(tmp_path):
+    """Points whose run folders lost their sim.h5 give no (empty) history figure and no
+    matplotlib warning about a legend without lines."""
+    import warnings
+
+    from tirerr_cli.post.sweep_report import _history_overlay
+
+    rows = [{"status": "ok", "run_dir": str(tmp_path / f"p{i}"), "road.cleat.height_mm": h}
+            for i, h in enumerate((10, 20))]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert _history_overlay(rows, ["road.cleat.height_mm"], tmp_path) == []
+    assert not (tmp_path / "sweep_histories.png").exists()

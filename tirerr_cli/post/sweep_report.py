@@ -140,15 +140,20 @@ def _history_overlay(rows, keys, rep: Path) -> list[tuple[str, str]]:
     if not ok or len(ok) > 8:
         return []
     fig, axs = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    drawn = 0
     for r in ok:
         p = Path(r["run_dir"]) / "sim.h5"
         if not p.is_file():
             continue
+        drawn += 1
         with h5py.File(p, "r") as f:
             x, fx, fz = (f["history"][k][()] for k in ("x_m", "spindle_fx_n", "spindle_fz_n"))
         lab = ", ".join(f"{k.split('.')[-1]}={r[k]}" for k in keys)
         axs[0].plot(x, fz, lw=0.8, label=lab)
         axs[1].plot(x, fx, lw=0.8, label=lab)
+    if not drawn:  # no point's sim.h5 left (moved or deleted): no empty figure
+        plt.close(fig)
+        return []
     axs[0].set_ylabel("spindle Fz (N)")
     axs[1].set_ylabel("spindle Fx (N)")
     axs[1].set_xlabel("travel x (m)")
