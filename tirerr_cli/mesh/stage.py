@@ -163,13 +163,12 @@ def densities(cfg: Config, section: Section, mesh: Mesh3D, rubbers: dict, reinf:
 ROLLING_RADIUS_RATIO = 0.98
 
 
-def sector_angles(cfg: Config, section: Section) -> tuple[np.ndarray | None, float, float]:
-    """The sector planes' angles (None: equal sectors), the refined arc's centre angle, not
-    reduced to one turn, and the rolling radius that placed it (NaN without an arc),
-    mesh/sectors.py."""
+def sector_angles(cfg: Config, section: Section) -> tuple[np.ndarray | None, float]:
+    """The sector planes' angles (None: equal sectors) and the rolling radius that placed the
+    refined arc (NaN without one), mesh/sectors.py."""
     ra = cfg.tyre.mesh.refine_arc
     if ra is None:
-        return None, math.nan, math.nan
+        return None, math.nan
     n = cfg.tyre.mesh.circumferential_elements
     R_o = 0.5 * section.info["outer_diameter_mm"] * 1e-3
     R_e = ra.rolling_radius_mm * 1e-3 if ra.rolling_radius_mm else ROLLING_RADIUS_RATIO * R_o
@@ -181,12 +180,11 @@ def sector_angles(cfg: Config, section: Section) -> tuple[np.ndarray | None, flo
     if ra.length_mm > 0.5 * 2e3 * np.pi * R_o:
         raise ConfigError(f"{key}.length_mm = {ra.length_mm:g}: at most half the circumference "
                           f"({1e3 * np.pi * R_o:.0f} mm)")
-    centre = ra.centre_travel_m / R_e
     try:
-        th = refined_angles(n, centre, ra.length_mm * 1e-3 / R_o, ra.element_mm * 1e-3 / R_o, ra.growth)
+        th = refined_angles(n, ra.centre_travel_m / R_e, ra.length_mm * 1e-3 / R_o, ra.element_mm * 1e-3 / R_o, ra.growth)
     except ValueError as exc:
         raise ConfigError(f"{key}: {exc}") from None
-    return th, centre, R_e
+    return th, R_e
 
 
 def build(cfg: Config, rubbers: dict, reinf: dict) -> dict:
@@ -195,7 +193,7 @@ def build(cfg: Config, rubbers: dict, reinf: dict) -> dict:
     section = make_section(cfg)
     layers = [k for k, v in section.cords.items() if len(v)]
     angles = cord_angles(cfg, reinf, layers)
-    theta, arc_centre_rad, arc_radius_m = sector_angles(cfg, section)
+    theta, arc_radius_m = sector_angles(cfg, section)
     try:
         mesh = revolve(section, cfg.tyre.mesh.circumferential_elements, angles, theta)
     except ValueError as exc:  # sector angles that refined_angles should never give
@@ -214,8 +212,7 @@ def build(cfg: Config, rubbers: dict, reinf: dict) -> dict:
     mems = membrane_table(mesh.nodes_m, mesh.membranes, areal)
     total = sum(v["mass_kg"] for v in comps.values()) + sum(v["mass_kg"] for v in mems.values())
     return dict(section=section, mesh=mesh, quality=q, volumes=vol, rho=rho, areal=areal, components=comps,
-                membranes=mems, mass_kg=total, angles=angles, arc_centre_rad=float(np.mod(arc_centre_rad, 2.0 * np.pi)),
-                arc_rolling_radius_m=arc_radius_m, build_s=time.perf_counter() - t0)
+                membranes=mems, mass_kg=total, angles=angles, arc_rolling_radius_m=arc_radius_m, build_s=time.perf_counter() - t0)
 
 
 KEY_SECTION = "tyre.mesh.section_file"
@@ -288,7 +285,7 @@ def write(f: h5py.File, b: dict, cfg: Config) -> None:
     a["refined_arc"] = cfg.tyre.mesh.refine_arc is not None
     if cfg.tyre.mesh.refine_arc is not None:
         ra = cfg.tyre.mesh.refine_arc
-        a["refine_arc_centre_rad"] = b["arc_centre_rad"]
+        a["refine_arc_centre_rad"] = float(np.mod(ra.centre_travel_m / b["arc_rolling_radius_m"], 2.0 * np.pi))
         a["refine_arc_element_m"] = ra.element_mm * 1e-3
         a["refine_arc_length_m"] = ra.length_mm * 1e-3
         a["refine_arc_centre_travel_m"] = ra.centre_travel_m

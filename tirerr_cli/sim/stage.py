@@ -346,7 +346,7 @@ class SimulationRun:
         """Where the mesh's refined arc (tyre.mesh.refine_arc) meets the road with this run's
         free-rolling radius; a warning when a cleat lies outside it."""
         a = self.mesh.attrs
-        if not bool(a.get("refined_arc", False)) or not np.isfinite(float(a.get("refine_arc_rolling_radius_m", np.nan))):
+        if not bool(a.get("refined_arc", False)):
             return
         s = float(a["refine_arc_centre_travel_m"]) * R_e / float(a["refine_arc_rolling_radius_m"])
         half = 0.5 * float(a["refine_arc_length_m"]) * R_e / (0.5 * float(a["outer_diameter_m"]))
