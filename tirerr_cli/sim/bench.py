@@ -21,7 +21,7 @@ import numpy as np
 from ..artefacts import read_config_yaml
 from ..config import validate
 from .inputs import load_materials, load_mesh, load_road
-from .tyre import PhaseSpec, TyreModelFactory
+from .tyre import PhaseSpec, TyreModelFactory, simulated_time_s
 
 
 def _time(model, n_steps: int) -> float:
@@ -57,6 +57,7 @@ def run_bench(run_dir: Path, n_steps: int = 1000) -> dict:
     cfg = validate(yaml.safe_load(read_config_yaml(run_dir / "mesh.h5")))
     mesh, mats, road = load_mesh(run_dir / "mesh.h5"), load_materials(run_dir / "materials.h5"), load_road(run_dir / "road.h5")
     fac = TyreModelFactory(cfg, mesh, mats, road)
+    fac.prony_window_s = simulated_time_s(cfg, road)
     # road 1 mm under the unloaded tread: every contact node is searched and its gap evaluated
     # each step (the cost that scales with the contact set); the few active footprint nodes of
     # a loaded tyre add little to that
@@ -168,12 +169,13 @@ def tyre_bench(run_dir: Path, n_steps: int = 300, threads=(1, 2), hourglass_form
     cfg = validate(data)
     mesh, mats, road = load_mesh(run_dir / "mesh.h5"), load_materials(run_dir / "materials.h5"), load_road(run_dir / "road.h5")
     fac = TyreModelFactory(cfg, mesh, mats, road)
+    fac.prony_window_s = simulated_time_s(cfg, road)   # the run's own Prony folding
     datum = float(mesh.nodes_m[fac.tread_nodes, 2].min()) - 1e-3
     saved = numba.get_num_threads()
     out = {"run": str(run_dir), "n_hex": int(mesh.hex.shape[0]),
            "n_membranes": int(sum(len(m) for m in mesh.membranes.values())),
            "n_nodes": int(mesh.nodes_m.shape[0]), "hourglass_form": cfg.simulation.hourglass_form,
-           "threads": {}}
+           "prony_folded": fac.folded_terms(), "threads": {}}
     try:
         for nt in threads:
             if nt > numba.config.NUMBA_NUM_THREADS:
@@ -209,6 +211,9 @@ def tyre_bench(run_dir: Path, n_steps: int = 300, threads=(1, 2), hourglass_form
 def format_tyre_bench(res: dict) -> str:
     lines = [f"tyre step of {res['run']}: {res['n_hex']} hexes, {res['n_membranes']} membranes, "
              f"{res['n_nodes']} nodes, hourglass {res['hourglass_form']}"]
+    folded = res.get("prony_folded") or {}
+    lines.append("  Prony terms folded: " + ("; ".join(
+        f"{k} {', '.join(f'{t:.3g}' for t in v)} s" for k, v in folded.items()) if folded else "none"))
     for nt, r in res["threads"].items():
         lines.append(f"  {nt} thread(s): {r['step_ms']:.3f} ms per step "
                      f"(hex {r['hex_ns_per_element']:.0f} ns per element)")

@@ -90,6 +90,12 @@ class SimulationCfg(Strict):
     # element layer then bends and dissipates as the material does (verify:
     # physical_hourglass_bending, bending_dissipation)
     hourglass_form: Literal["stiffness", "physical"] = "stiffness"
+    # Prony terms whose relaxation time is over this multiple of the run's simulated time
+    # (inflation, load step and rolling) relax by under 1/factor of their stress in the run:
+    # they are folded into the instantaneous elastic part (a spring: exact as tau/T -> inf),
+    # which spares the hex and hourglass kernels their branch updates (1 of 6-7 per compound
+    # on a 1-2 s run: the 27-166 s terms). sim.h5 meta prony_folded names them. null: none
+    prony_fold_factor: float | None = Field(10.0, ge=2)
     history_interval_s: float = Field(2e-4, gt=0)
     frame_interval_s: float = Field(0.02, gt=0)
     checkpoint_interval_s: float = Field(120.0, gt=0)

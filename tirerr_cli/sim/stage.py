@@ -23,7 +23,7 @@ from . import checkpoint, start, static_cache
 from .frames import FrameStore
 from .inputs import load_materials, load_mesh, load_road
 from .progress import RunProgress
-from .tyre import PhaseSpec, TyreModelFactory
+from .tyre import PhaseSpec, TyreModelFactory, roll_distance_m, simulated_time_s
 
 log = logging.getLogger("tirerr")
 
@@ -47,12 +47,19 @@ class SimulationRun:
         self.mats = load_materials(rd / "materials.h5")
         self.road = load_road(rd / "road.h5")
         self.fac = TyreModelFactory(self.cfg, self.mesh, self.mats, self.road)
+        self.fac.prony_window_s = simulated_time_s(self.cfg, self.road)
         self._check_road_covers_tread(rd / "road.h5")
         self.ckpt_path = rd / "sim_checkpoint.npz"
         self.hist: dict[str, list[np.ndarray]] = {}
         self.pre_hist: dict[str, list[np.ndarray]] = {}
         self.meta: dict = {"phase": "inflate", "inputs_sha256": ctx.inputs_sha256, "state_layout": STATE_LAYOUT,
                            "rig": ctx.cfg.vehicle.rig}
+        folded = self.fac.folded_terms()
+        self.meta.update(prony_window_s=self.fac.prony_window_s, prony_folded=folded)
+        if folded:
+            log.info("Prony terms folded into the elastic part (tau > %g x the run's %.3g s): %s",
+                     self.cfg.simulation.prony_fold_factor, self.fac.prony_window_s,
+                     "; ".join(f"{k} {', '.join(f'{t:.3g}' for t in v)} s" for k, v in folded.items()))
         self.frames = FrameStore()
         self._tangent = None  # d(chi)/d(theta) of the loaded shape, set by the load step
         self._static_key = None  # the static-state cache key (sim/static_cache.py), when one is used
@@ -177,7 +184,8 @@ class SimulationRun:
         road_start = pl.z[under] if pl.surface is None else np.concatenate(
             [pl.surface[under].ravel(), [pl.y0, pl.dy, float(pl.surface.shape[1])]])
         self._static_key = static_cache.static_key(self.cfg, self.ctx.run_dir, pl.x0, pl.dx,
-                                                   road_start, STATE_LAYOUT, edges)
+                                                   road_start, STATE_LAYOUT, edges,
+                                                   self.meta["prony_folded"])
         hit = static_cache.load(self._static_key)
         if hit is None:
             self.meta["static_state"] = "computed"
@@ -392,9 +400,7 @@ class SimulationRun:
             self.meta["roll_x0_m"] = float(m.get_state()["rb_xc"][0, 0])
         else:
             m.set_state(state)
-        total_m = float(self.road.attrs["total_length_m"]) if "total_length_m" in self.road.attrs else float(self.road.x_m[-1])
-        run_out = float(self.road.attrs.get("run_out_m", 0.0))
-        dist = max(total_m - run_out, float(self.road.attrs["calc_start_m"]) + float(self.road.attrs.get("calc_length_m", 0)))
+        dist = roll_distance_m(self.road)
         t_roll = dist / self.fac.v_m_s
         self.meta.setdefault("roll_end_step", self.meta["roll_start_step"] + int(np.ceil(t_roll / m.dt)))
         log.info("rolling %.2f m at %.0f km/h: %d steps of %.3g s", dist, self.cfg.vehicle.speed_kmh,

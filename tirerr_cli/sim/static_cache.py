@@ -53,11 +53,13 @@ def code_sha256() -> str:
 
 
 def static_key(cfg, run_dir: Path, road_x0_m: float, road_dx_m: float, road_z_start: np.ndarray,
-               state_layout: int, road_has_edges: bool = False) -> str:
+               state_layout: int, road_has_edges: bool = False, prony_folded: dict | None = None) -> str:
     """The hash of what the inflate and load steps read: the config sections they use (the
     vehicle without its speed, no road section), the inputs hash of materials.h5 and mesh.h5,
     the road polyline under the standing tyre (its origin, spacing and heights there), whether
-    the road has edges anywhere (the edge-contact state exists only then) and the code."""
+    the road has edges anywhere (the edge-contact state exists only then), the Prony terms the
+    models fold (set by the run's length, so by its speed: a state of other branches is another
+    state) and the code."""
     from .. import __version__
 
     d = cfg.model_dump(mode="json")
@@ -70,6 +72,7 @@ def static_key(cfg, run_dir: Path, road_x0_m: float, road_dx_m: float, road_z_st
     for name in ("materials.h5", "mesh.h5"):
         h.update(f"\nupstream {name} {stored_inputs_sha256(Path(run_dir) / name)}".encode())
     h.update(f"\ncode {code_sha256()}\nroad edges {bool(road_has_edges)}".encode())
+    h.update(f"\nprony folded {json.dumps(prony_folded or {}, sort_keys=True)}".encode())
     h.update(f"\nroad x0 {road_x0_m!r} dx {road_dx_m!r}\n".encode())
     h.update(np.ascontiguousarray(road_z_start, dtype=np.float64).tobytes())
     return h.hexdigest()

@@ -61,6 +61,22 @@ def inflow_faces(nodes: np.ndarray, faces: np.ndarray) -> np.ndarray:
     return faces if outward > 0 else faces[:, ::-1].copy()
 
 
+def roll_distance_m(road: RoadProfile) -> float:
+    """How far the rolling phase travels: to the road's end less its run-out, at least over
+    the calculation window."""
+    a = road.attrs
+    total_m = float(a["total_length_m"]) if "total_length_m" in a else float(road.x_m[-1])
+    run_out = float(a.get("run_out_m", 0.0))
+    return max(total_m - run_out, float(a["calc_start_m"]) + float(a.get("calc_length_m", 0)))
+
+
+def simulated_time_s(cfg, road: RoadProfile) -> float:
+    """A run's simulated time: inflation (1.5 x its ramp), the load step and the rolling."""
+    sim = cfg.simulation
+    return (1.5 * sim.inflation_time_s + max(sim.settle_time_s, 1e-3)
+            + roll_distance_m(road) / (cfg.vehicle.speed_kmh / 3.6))
+
+
 class TyreModelFactory:
     """Builds a solver Model for a phase; all phases have the same structure, so a state from
     one phase loads into the next."""
@@ -89,6 +105,28 @@ class TyreModelFactory:
         # are 60-100 Hz); more would only slow the approach to equilibrium (overdamped creep)
         self.qs_alpha_per_s = 2.0 * 0.3 * 2 * np.pi * 60.0
         self._load = None
+        # the simulated time the built models run for (set by the simulate stage): Prony terms
+        # with tau over simulation.prony_fold_factor times it are folded (_kept_terms)
+        self.prony_window_s: float | None = None
+
+    def _kept_terms(self, tau: np.ndarray) -> np.ndarray:
+        """The Prony terms a model keeps as branches: all but those with tau > factor x the
+        window, which act as springs over the run (their g joins the elastic part)."""
+        factor = self.cfg.simulation.prony_fold_factor
+        if factor is None or self.prony_window_s is None:
+            return np.ones(tau.size, bool)
+        return tau <= factor * self.prony_window_s
+
+    def folded_terms(self) -> dict[str, list[float]]:
+        """The relaxation times [s] of the terms each rubber's models fold (those it has)."""
+        out = {}
+        for cname in self.mesh.component_names:
+            rname = rubber_for(cname, self.mats)
+            tau = np.asarray(self.mats.rubbers[rname].prony_tau_s, float)
+            kept = self._kept_terms(tau)
+            if not kept.all():
+                out[rname] = [float(t) for t in tau[~kept]]
+        return out
 
     # -- the load (PHYSICS §5.1) -----------------------------------------------------------
     def unsprung_mass_kg(self) -> float:
@@ -143,10 +181,11 @@ class TyreModelFactory:
                 rho = float(np.asarray(dens)[ci])   # the mesh's: bead steel, tread grooves
             # the smeared tread pattern: ribs in parallel carry load over (1 - void) of the area
             keep = 1.0 - float(self.mesh.attrs.get("tread_void_fraction", 0.0)) if cname == "tread" else 1.0
+            kept = self._kept_terms(np.asarray(r.prony_tau_s, float))
             ids[ci] = model.add_material(Material(
                 density=rho, C10=keep * r.C10_pa, C20=keep * r.C20_pa, C30=keep * r.C30_pa,
                 D1=r.D1_per_pa / keep,
-                prony_g=r.prony_g, prony_tau=r.prony_tau_s,
+                prony_g=np.asarray(r.prony_g, float)[kept], prony_tau=np.asarray(r.prony_tau_s, float)[kept],
                 alpha=self.mats.alpha_per_s if alpha_override is None else alpha_override,
                 beta=self.mats.beta_s, hourglass=sim.hourglass_coefficient,
                 hourglass_form=sim.hourglass_form,

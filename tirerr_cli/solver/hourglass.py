@@ -185,6 +185,45 @@ def from_energy_coords(q, a, b, c, nu, ps, snu, tw, s4, p):
     p[11] = s4 * q[11] / c
 
 
+@njit(**JIT_FAST)
+def _row4(A, r, k):
+    """A[r, k:k+4] as a 4-tuple (the kernel's coordinates live in registers, not arrays)."""
+    return (A[r, k], A[r, k + 1], A[r, k + 2], A[r, k + 3])
+
+
+@njit(**JIT_FAST)
+def _set_row4(A, r, k, t):
+    A[r, k] = t[0]
+    A[r, k + 1] = t[1]
+    A[r, k + 2] = t[2]
+    A[r, k + 3] = t[3]
+
+
+@njit(**JIT_FAST)
+def _axpby4(a, x, b, y):
+    """a x + b y of 4-tuples."""
+    return (a * x[0] + b * y[0], a * x[1] + b * y[1], a * x[2] + b * y[2], a * x[3] + b * y[3])
+
+
+@njit(**JIT_FAST)
+def _dot4(x, y):
+    return x[0] * y[0] + x[1] * y[1] + x[2] * y[2] + x[3] * y[3]
+
+
+@njit(**JIT_FAST)
+def _mode_amplitudes(gx, gy, gz, hB, e, al, fr):
+    """The local amplitudes (e1, e2, e3 . q_alpha) of FB hourglass mode alpha, q_alpha =
+    (h_alpha.x - G hB_alpha) / 8; fr: the frame e1, e2, e3 as a 9-tuple."""
+    h0 = hB[e, al, 0]
+    h1 = hB[e, al, 1]
+    h2 = hB[e, al, 2]
+    qx = 0.125 * (gx[3 + al] - (gx[0] * h0 + gx[1] * h1 + gx[2] * h2))
+    qy = 0.125 * (gy[3 + al] - (gy[0] * h0 + gy[1] * h1 + gy[2] * h2))
+    qz = 0.125 * (gz[3 + al] - (gz[0] * h0 + gz[1] * h1 + gz[2] * h2))
+    return (fr[0] * qx + fr[1] * qy + fr[2] * qz, fr[3] * qx + fr[4] * qy + fr[5] * qz,
+            fr[6] * qx + fr[7] * qy + fr[8] * qz)
+
+
 @njit(parallel=True, **JIT_FAST)
 def hourglass_forces(x, conn, hB, V0, L, zold, Hh, chunk_lo, chunk_hi, chunk_mat, hg_on,
                      matp, prony_g, prony_tau, dt_prev, slots, partial, update_history):
@@ -195,7 +234,12 @@ def hourglass_forces(x, conn, hB, V0, L, zold, Hh, chunk_lo, chunk_hi, chunk_mat
     ``Hh`` (E, nt, 12): the Prony branch forces in the same coordinates (h = L h~).
     ``partial[c]``: long-term hourglass energy (state), branch work increment (trapezoid on
     the amplitude increment), branch dissipation increment dt/(4 g tau) |h~_n + h~_(n+1)|^2.
-    Fixed chunks: the sums do not depend on the thread count."""
+    Fixed chunks: the sums do not depend on the thread count.
+
+    The 12 amplitudes, their energy coordinates and forces are scalars written out (the
+    arithmetic of to_energy_coords / from_energy_coords, which the tests hold it to): in small
+    arrays the compiler had to assume every store might alias the history it streams, and the
+    kernel ran 20-25 % slower (make bench, the quick-start tyre)."""
     nch = chunk_lo.shape[0]
     nt = Hh.shape[1]
     for c in prange(nch):
@@ -223,16 +267,6 @@ def hourglass_forces(x, conn, hB, V0, L, zold, Hh, chunk_lo, chunk_hi, chunk_mat
                 nact = i + 1
                 pa[i], pb[i] = prony_coeffs(dt_prev, g, prony_tau[m, i])
                 pk[i] = dt_prev * 0.25 / (g * prony_tau[m, i])   # 1/4: h^n + h^(n+1) is twice the mid-step
-        d = np.empty(N_HGC)
-        z = np.empty(N_HGC)
-        dz = np.empty(N_HGC)
-        q = np.empty(N_HGC)
-        hsum_old = np.empty(N_HGC)
-        p = np.empty(N_HGC)
-        Qx = np.empty(4)
-        Qy = np.empty(4)
-        Qz = np.empty(4)
-        U = np.empty(9)
         ae = 0.0
         w_pr = 0.0
         vd = 0.0
@@ -265,75 +299,119 @@ def hourglass_forces(x, conn, hB, V0, L, zold, Hh, chunk_lo, chunk_hi, chunk_mat
             e3x = e1y * e2z - e1z * e2y
             e3y = e1z * e2x - e1x * e2z
             e3z = e1x * e2y - e1y * e2x
-            # FB hourglass vectors q_alpha = (h_alpha.x - G hB_alpha) / 8, then local amplitudes
-            for al in range(4):
-                h0 = hB[e, al, 0]
-                h1 = hB[e, al, 1]
-                h2 = hB[e, al, 2]
-                qx = 0.125 * (gx[3 + al] - (gx[0] * h0 + gx[1] * h1 + gx[2] * h2))
-                qy = 0.125 * (gy[3 + al] - (gy[0] * h0 + gy[1] * h1 + gy[2] * h2))
-                qz = 0.125 * (gz[3 + al] - (gz[0] * h0 + gz[1] * h1 + gz[2] * h2))
-                d[3 * al + 0] = e1x * qx + e1y * qy + e1z * qz
-                d[3 * al + 1] = e2x * qx + e2y * qy + e2z * qz
-                d[3 * al + 2] = e3x * qx + e3y * qy + e3z * qz
-            a = L[e, 0]
-            b = L[e, 1]
-            cc = L[e, 2]
+            fr = (e1x, e1y, e1z, e2x, e2y, e2z, e3x, e3y, e3z)
+            d0, d1, d2 = _mode_amplitudes(gx, gy, gz, hB, e, 0, fr)
+            d3, d4, d5 = _mode_amplitudes(gx, gy, gz, hB, e, 1, fr)
+            d6, d7, d8 = _mode_amplitudes(gx, gy, gz, hB, e, 2, fr)
+            d9, d10, d11 = _mode_amplitudes(gx, gy, gz, hB, e, 3, fr)
+            ia = 1.0 / L[e, 0]
+            ib = 1.0 / L[e, 1]
+            ic = 1.0 / L[e, 2]
             sv = math.sqrt(V0[e])
             ps = ps1 * sv
+            pn = ps * snu
             tw = tw1 * sv
             s4 = s41 * sv
-            to_energy_coords(d, a, b, cc, nu, ps, snu, tw, s4, z)
-            w0 = 0.0
-            for k in range(N_HGC):
-                w0 += z[k] * z[k]
-                q[k] = fel * z[k]
-            ae += 0.5 * fel * w0
+            # z = L^T d (to_energy_coords)
+            z6 = ps * (d6 * ia + nu * d4 * ib)
+            z4 = pn * d4 * ib
+            z0 = ps * (d0 * ia + nu * d5 * ic)
+            z5 = pn * d5 * ic
+            z1 = ps * (d1 * ib + nu * d8 * ic)
+            z8 = pn * d8 * ic
+            z2 = tw * (d2 * ia + d3 * ic)
+            z3 = tw * (d2 * ib + d7 * ic)
+            z7 = tw * (d3 * ib + d7 * ia)
+            z9 = s4 * d9 * ia
+            z10 = s4 * d10 * ib
+            z11 = s4 * d11 * ic
+            # the 12 coordinates in three 4-tuples (components 0-3, 4-7, 8-11)
+            za = (z0, z1, z2, z3)
+            zb = (z4, z5, z6, z7)
+            zc = (z8, z9, z10, z11)
+            ae += 0.5 * fel * (_dot4(za, za) + _dot4(zb, zb) + _dot4(zc, zc))
+            qa = _axpby4(fel, za, 0.0, za)
+            qb = _axpby4(fel, zb, 0.0, zb)
+            qc = _axpby4(fel, zc, 0.0, zc)
             if nact > 0:
-                for k in range(N_HGC):
-                    dz[k] = z[k] - zold[e, k]
-                    hsum_old[k] = 0.0
+                dza = _axpby4(1.0, za, -1.0, _row4(zold, e, 0))
+                dzb = _axpby4(1.0, zb, -1.0, _row4(zold, e, 4))
+                dzc = _axpby4(1.0, zc, -1.0, _row4(zold, e, 8))
                 for i in range(nact):
-                    ai = pa[i]
-                    bi = pb[i]
-                    r = 0.0
-                    for k in range(N_HGC):
-                        ho = Hh[e, i, k]
-                        hn = ai * ho + bi * dz[k]
-                        hsum_old[k] += ho
-                        q[k] += hn
-                        s = ho + hn
-                        r += s * s
-                        if update_history:
-                            Hh[e, i, k] = hn
-                    vd += pk[i] * r
-                # branch work: the mean branch force over the step times the amplitude increment
-                for k in range(N_HGC):
-                    w_pr += 0.5 * (hsum_old[k] + (q[k] - fel * z[k])) * dz[k]
+                    # h~ <- a h~ + b dz; the mid-step sum u = h~_n + h~_(n+1) books work and loss
+                    oa = _row4(Hh[e], i, 0)
+                    ob = _row4(Hh[e], i, 4)
+                    oc = _row4(Hh[e], i, 8)
+                    na = _axpby4(pa[i], oa, pb[i], dza)
+                    nb = _axpby4(pa[i], ob, pb[i], dzb)
+                    nc = _axpby4(pa[i], oc, pb[i], dzc)
+                    qa = _axpby4(1.0, qa, 1.0, na)
+                    qb = _axpby4(1.0, qb, 1.0, nb)
+                    qc = _axpby4(1.0, qc, 1.0, nc)
+                    ua = _axpby4(1.0, oa, 1.0, na)
+                    ub = _axpby4(1.0, ob, 1.0, nb)
+                    uc = _axpby4(1.0, oc, 1.0, nc)
+                    vd += pk[i] * (_dot4(ua, ua) + _dot4(ub, ub) + _dot4(uc, uc))
+                    w_pr += 0.5 * (_dot4(ua, dza) + _dot4(ub, dzb) + _dot4(uc, dzc))
+                    if update_history:
+                        _set_row4(Hh[e], i, 0, na)
+                        _set_row4(Hh[e], i, 4, nb)
+                        _set_row4(Hh[e], i, 8, nc)
             if update_history:
-                for k in range(N_HGC):
-                    zold[e, k] = z[k]
-            from_energy_coords(q, a, b, cc, nu, ps, snu, tw, s4, p)
+                _set_row4(zold, e, 0, za)
+                _set_row4(zold, e, 4, zb)
+                _set_row4(zold, e, 8, zc)
+            q0, q1, q2, q3 = qa
+            q4, q5, q6, q7 = qb
+            q8, q9, q10, q11 = qc
+            # p = L q (from_energy_coords)
+            p6 = ps * q6 * ia
+            p4 = (ps * nu * q6 + pn * q4) * ib
+            p0 = ps * q0 * ia
+            p5 = (ps * nu * q0 + pn * q5) * ic
+            p1 = ps * q1 * ib
+            p8 = (ps * nu * q1 + pn * q8) * ic
+            p2 = tw * (q2 * ia + q3 * ib)
+            p3 = tw * (q2 * ic + q7 * ib)
+            p7 = tw * (q3 * ic + q7 * ia)
+            p9 = s4 * q9 * ia
+            p10 = s4 * q10 * ib
+            p11 = s4 * q11 * ic
             # back to global generalised forces Q_alpha / 8, scattered like hex8's hourglass part
+            Qx0 = 0.125 * (p0 * e1x + p1 * e2x + p2 * e3x)
+            Qy0 = 0.125 * (p0 * e1y + p1 * e2y + p2 * e3y)
+            Qz0 = 0.125 * (p0 * e1z + p1 * e2z + p2 * e3z)
+            Qx1 = 0.125 * (p3 * e1x + p4 * e2x + p5 * e3x)
+            Qy1 = 0.125 * (p3 * e1y + p4 * e2y + p5 * e3y)
+            Qz1 = 0.125 * (p3 * e1z + p4 * e2z + p5 * e3z)
+            Qx2 = 0.125 * (p6 * e1x + p7 * e2x + p8 * e3x)
+            Qy2 = 0.125 * (p6 * e1y + p7 * e2y + p8 * e3y)
+            Qz2 = 0.125 * (p6 * e1z + p7 * e2z + p8 * e3z)
+            Qx3 = 0.125 * (p9 * e1x + p10 * e2x + p11 * e3x)
+            Qy3 = 0.125 * (p9 * e1y + p10 * e2y + p11 * e3y)
+            Qz3 = 0.125 * (p9 * e1z + p10 * e2z + p11 * e3z)
+            b00 = hB[e, 0, 0]
+            b01 = hB[e, 0, 1]
+            b02 = hB[e, 0, 2]
+            b10 = hB[e, 1, 0]
+            b11 = hB[e, 1, 1]
+            b12 = hB[e, 1, 2]
+            b20 = hB[e, 2, 0]
+            b21 = hB[e, 2, 1]
+            b22 = hB[e, 2, 2]
+            b30 = hB[e, 3, 0]
+            b31 = hB[e, 3, 1]
+            b32 = hB[e, 3, 2]
+            fx = _unwalsh(-(Qx0 * b00 + Qx1 * b10 + Qx2 * b20 + Qx3 * b30),
+                          -(Qx0 * b01 + Qx1 * b11 + Qx2 * b21 + Qx3 * b31),
+                          -(Qx0 * b02 + Qx1 * b12 + Qx2 * b22 + Qx3 * b32), Qx0, Qx1, Qx2, Qx3)
+            fy = _unwalsh(-(Qy0 * b00 + Qy1 * b10 + Qy2 * b20 + Qy3 * b30),
+                          -(Qy0 * b01 + Qy1 * b11 + Qy2 * b21 + Qy3 * b31),
+                          -(Qy0 * b02 + Qy1 * b12 + Qy2 * b22 + Qy3 * b32), Qy0, Qy1, Qy2, Qy3)
+            fz = _unwalsh(-(Qz0 * b00 + Qz1 * b10 + Qz2 * b20 + Qz3 * b30),
+                          -(Qz0 * b01 + Qz1 * b11 + Qz2 * b21 + Qz3 * b31),
+                          -(Qz0 * b02 + Qz1 * b12 + Qz2 * b22 + Qz3 * b32), Qz0, Qz1, Qz2, Qz3)
             base = 8 * e
-            for al in range(4):
-                l1 = p[3 * al]
-                l2 = p[3 * al + 1]
-                l3 = p[3 * al + 2]
-                Qx[al] = 0.125 * (l1 * e1x + l2 * e2x + l3 * e3x)
-                Qy[al] = 0.125 * (l1 * e1y + l2 * e2y + l3 * e3y)
-                Qz[al] = 0.125 * (l1 * e1z + l2 * e2z + l3 * e3z)
-            for j in range(9):
-                U[j] = 0.0
-            for al in range(4):
-                for j in range(3):
-                    hj = hB[e, al, j]
-                    U[j] -= Qx[al] * hj
-                    U[3 + j] -= Qy[al] * hj
-                    U[6 + j] -= Qz[al] * hj
-            fx = _unwalsh(U[0], U[1], U[2], Qx[0], Qx[1], Qx[2], Qx[3])
-            fy = _unwalsh(U[3], U[4], U[5], Qy[0], Qy[1], Qy[2], Qy[3])
-            fz = _unwalsh(U[6], U[7], U[8], Qz[0], Qz[1], Qz[2], Qz[3])
             for n in range(8):
                 slots[base + n, 0] -= fx[n]
                 slots[base + n, 1] -= fy[n]
