@@ -5,6 +5,7 @@ import re
 import shutil
 import subprocess
 
+import h5py
 import pytest
 
 pytestmark = pytest.mark.slow
@@ -73,6 +74,12 @@ def test_summary_card_is_first_and_its_numbers_are_results_json(tiny_chain):
         assert ("PASS" in verdict or "outside" in verdict or "does not apply: " in verdict), name
         assert f"id='{anchor}'" in page, anchor
     assert "energy audit" in card and "added mass" in card and "stiffness" in card
+    # the tiny run folds its long Prony terms (tests/sim/test_sim_prony_fold.py): the card names them
+    with h5py.File(run / "sim.h5") as f:
+        folded = json.loads(f.attrs["meta_json"])["prony_folded"]
+    assert folded and "Prony terms acting as springs" in card
+    for name, taus in folded.items():
+        assert f"{name} {', '.join(f'{t:.3g}' for t in taus)} s" in card
 
 
 def test_summary_card_shows_the_ensemble_interval_of_its_condition(tiny_chain, tmp_path):

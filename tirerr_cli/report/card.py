@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import csv
 import html
+import json
 import math
 from pathlib import Path
 
@@ -166,6 +167,12 @@ def summary_card(cfg, run_dir: Path, anchors: dict[str, str]) -> str | None:
          f"<b>{_num('crr_tyre_loss', res.get('crr_tyre_loss'))}</b>; measured passenger tyres on a flat road "
          "0.0065-0.012 (PHYSICS §6)"),
     ]
+    meta = json.loads(sim_attrs["meta_json"]) if "meta_json" in sim_attrs else {}
+    if meta.get("prony_folded"):
+        rows.append(("Prony terms acting as springs (relaxation time over simulation.prony_fold_factor x "
+                     f"the run's {float(meta.get('prony_window_s', math.nan)):.3g} s)",
+                     html.escape("; ".join(f"{k} {', '.join(f'{t:.3g}' for t in v)} s"
+                                           for k, v in meta["prony_folded"].items()))))
     window = str(res.get("calc_window", ""))
     if window.startswith("partial"):
         rows.append(("calculation window", "less than one revolution: a check run, not a result"))
