@@ -310,6 +310,38 @@ def test_mass_scaling_reaches_target_and_reports():
     assert m.dt == target
 
 
+def test_mass_scaling_by_the_global_mode_reaches_the_target_with_less_mass():
+    """Stiff cords on a few nodes of a rubber block: the nodal estimate adds mass to every node
+    a cord touches as if each were alone; the global method adds mass only where the highest
+    modes live until the assembled mesh's own estimate meets the target (checked by the
+    independent stable_dt, from a fresh start vector), and a later model takes the same scaling
+    without computing it. (Here the cord modes spread over the patch, so the saving is 26 %; on
+    the paper tyre, whose highest modes sit on a few crown nodes, 0.9 % against 78 % of its mass
+    for 6 us: README, Speed.)"""
+    def build():
+        X, conn = box_mesh(4, 4, 2, 0.04, 0.04, 0.01)
+        m = Model(X)
+        m.add_hexes(conn, m.add_material(Material(**MAT)))
+        m.add_membranes(np.array([[0, 1, 6, 5], [1, 2, 7, 6], [5, 6, 11, 10]]) + 2 * 25, 200e9,
+                        0.2e-6, 1e-3, 1.5, angle_deg=30.0)
+        return m
+
+    target = 1.6 * build().stable_dt()["dt"]
+    nodal = build()
+    rep_n = nodal.mass_scale(target)
+    glob = build()
+    rep_g = glob.mass_scale(target, method="global")
+    assert rep_g["method"] == "global" and rep_g["rounds"] >= 1
+    assert 0 < rep_g["added_mass_kg"] < rep_n["added_mass_kg"]
+    assert glob.stable_dt()["dt"] >= 0.99 * target
+    assert glob.dt == target
+    again = build()
+    again.set_mass_scaling(glob._hex_density_scale, glob._nodal_added_mass, target)
+    np.testing.assert_array_equal(again.nodal_mass, glob.nodal_mass)
+    with pytest.raises(ValueError, match="nodal or global"):
+        build().mass_scale(target, method="modal")
+
+
 def test_smooth_ramp_amplitude():
     a = Amplitude.smooth_ramp(2.0, t_start=1.0)
     assert a(0.5) == 0.0 and a(3.5) == 1.0 and math.isclose(a(2.0), 0.5)

@@ -77,6 +77,11 @@ class SimulationCfg(Strict):
     # mass scaling up to this step; the simulate stage refuses one that adds more than
     # MAX_ADDED_MASS_FRACTION of the tyre's mass (the dynamics would be another tyre's)
     target_dt_s: float | None = Field(None, gt=0, le=1e-4)
+    # how target_dt_s adds mass: "nodal" by the nodal estimate (every node a steel cord passes:
+    # 4.6 % of the quick-start tyre for 4 us, 78 % of the paper tyre for 6 us); "global" guided
+    # by the assembled mesh's highest modes (solver/timestep.mass_scale_global: 0.9 % of the
+    # paper tyre for 6 us, 1.5 % for 6.3 us, the hexes' own limit)
+    mass_scaling: Literal["nodal", "global"] = "nodal"
     # Flanagan-Belytschko stiffness kappa (1 = exact pure bending of a cube).  0.25, not the
     # 0.1 of metal crash models: at 0.1 the stiff apex compound, squeezed between main ply and
     # turn-up, lets an hourglass zig-zag grow during inflation (~1 mm, AE/IE 12 % on the paper

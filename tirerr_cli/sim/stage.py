@@ -63,6 +63,7 @@ class SimulationRun:
         self.frames = FrameStore()
         self._tangent = None  # d(chi)/d(theta) of the loaded shape, set by the load step
         self._static_key = None  # the static-state cache key (sim/static_cache.py), when one is used
+        self._mass_scaling = None  # (hex density scale, nodal added mass) of the first model, when scaled
         self._stop = False
         self.stop_at_step = ctx.extra.get("stop_at_step")
         self.wall0 = time.perf_counter()
@@ -95,14 +96,18 @@ class SimulationRun:
         self.meta.setdefault("dt_estimate_s", est["dt"])
         self.meta.setdefault("dt_critical", {k: (float(v) if np.isscalar(v) else v) for k, v in est.items()})
         target = sim.target_dt_s
-        if target is not None and target > est["dt"]:
-            ms = m.mass_scale(target, safety=sim.time_step_safety)
+        if target is not None and target > est["dt"] and self._mass_scaling is not None:
+            m.set_mass_scaling(*self._mass_scaling, target)   # every phase's model: one mesh
+        elif target is not None and target > est["dt"]:
+            ms = m.mass_scale(target, safety=sim.time_step_safety, method=sim.mass_scaling)
+            self._mass_scaling = (m._hex_density_scale.copy(), m._nodal_added_mass.copy())
             if ms["added_fraction"] > MAX_ADDED_MASS_FRACTION:
                 raise ConfigError(
                     f"simulation.target_dt_s = {target:g} s needs {100 * ms['added_fraction']:.0f} % added "
                     f"mass (at most {100 * MAX_ADDED_MASS_FRACTION:.0f} %; the stable step is "
                     f"{est['dt']:.3g} s): lower target_dt_s or leave it unset")
             self.meta["added_mass_fraction"] = float(ms["added_fraction"])
+            self.meta["mass_scaling"] = sim.mass_scaling
             self.meta["added_mass_by_group"] = {k: float(v) for k, v in ms["by_group"].items()}
             if bool(self.mesh.attrs.get("refined_arc", False)) and not getattr(self, "_arc_mass_warned", False):
                 self._arc_mass_warned = True  # once a run, whichever phase builds the first model

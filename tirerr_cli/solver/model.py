@@ -452,15 +452,32 @@ class Model:
         x = self.positions if (current and self._ST is not None) else self.X
         return timestep.estimate(self, x, safety, global_iterations)
 
-    def mass_scale(self, target_dt, safety=0.9):
-        """Add mass so that safety * dt_crit >= target_dt everywhere; returns the report."""
+    def mass_scale(self, target_dt, safety=0.9, method="nodal"):
+        """Add mass so that safety * dt_crit >= target_dt everywhere; returns the report.
+        method "nodal": by the nodal estimate (timestep.mass_scale); "global": guided by the
+        assembled mesh's highest modes (timestep.mass_scale_global: far less mass)."""
         self._check_mutable()
         self.build()
-        rep = timestep.mass_scale(self, target_dt, safety)
+        if method not in ("nodal", "global"):
+            raise ValueError(f"mass scaling method {method!r}: nodal or global")
+        scale = timestep.mass_scale_global if method == "global" else timestep.mass_scale
+        rep = scale(self, target_dt, safety)
         self.mass_scaling_report = rep
         self._mass()
         self.dt = float(target_dt)
         return rep
+
+    def set_mass_scaling(self, hex_density_scale, nodal_added_mass, target_dt):
+        """Apply the scaling mass_scale computed on a model of the same mesh and materials (a
+        later phase of the same run), without computing it again."""
+        self._check_mutable()
+        self.build()
+        if len(hex_density_scale) != self.n_hex or len(nodal_added_mass) != self.n_nodes:
+            raise ValueError("mass scaling of another mesh")
+        self._hex_density_scale = np.array(hex_density_scale, dtype=np.float64)
+        self._nodal_added_mass = np.array(nodal_added_mass, dtype=np.float64)
+        self._mass()
+        self.dt = float(target_dt)
 
     def set_dt(self, dt=None, safety=0.9):
         self.build()

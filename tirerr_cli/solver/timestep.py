@@ -190,6 +190,67 @@ def mass_scale(model, target_dt, safety=0.9):
     return report
 
 
+def mass_scale_global(model, target_dt, safety=0.9, share=0.05, max_rounds=80):
+    """Mass scaling guided by the assembled mesh's highest mode (issue 16), not the nodal
+    estimate: hex densities where the element itself is too fast (as mass_scale), then, while
+    the global estimate is short of the target, the nodes that carry the highest mode (kinetic
+    share m_i |v_i|^2 at least ``share`` of the largest) get the mass that brings a mode
+    confined to them down to the target, (omega / omega_t)^2 x 1.02 their mass; the power
+    iteration restarts from the last mode. In a tyre the nodal estimate adds mass to every node
+    a steel cord passes (78 % of the paper tyre's mass for 6 us); the highest modes live on a
+    few crown nodes (1917 nodes, 1.5 % of the mass for 6.3 us).
+
+    Returns mass_scale's report with ``method`` and ``rounds``."""
+    import numba
+
+    dtc = target_dt / safety
+    report = {"target_dt": target_dt, "by_group": {}, "method": "global"}
+    mphys_total = model.total_mass()
+    added = 0.0
+    n_scaled = 0
+    model._hex_density_scale = np.ones(model.n_hex)
+    model._nodal_added_mass = np.zeros(model.n_nodes)
+    if model.n_hex:
+        om, beta, q1, rho = _hex_omega(model, model.X)
+        sc = np.maximum((om / _omega_target(dtc, beta, q1)) ** 2, 1.0)
+        model._hex_density_scale = sc
+        dm = (sc - 1.0) * model._matp[model._hmat][:, M_RHO] * model._href["vol"]
+        n_scaled += int(np.sum(sc > 1.0))
+        for i in np.unique(model._hmat):
+            report["by_group"][f"material {int(i)}"] = float(dm[model._hmat == i].sum())
+        added += float(dm.sum())
+    model._mass()
+    mp = model._matp
+    wt = float(_omega_target(dtc, float(np.max(mp[:, M_BETA])), float(np.max(mp[:, M_Q1]))))
+    saved = numba.get_num_threads()
+    if model.n_hex + len(model._mconn) < 4000:
+        numba.set_num_threads(1)
+    v, rounds, mode_mass = None, 0, 0.0
+    try:
+        for k in range(1, max_rounds + 1):
+            w, v = _global_omega(model, None, 120 if v is None else 40, 0, v)
+            rounds = k
+            if w <= wt * 1.0001:
+                break
+            e = (model.nodal_mass[:, None] * v * v).sum(axis=1)
+            sel = e >= share * e.max()
+            extra = ((w / wt) ** 2 * 1.02 - 1.0) * model.nodal_mass[sel]
+            model._nodal_added_mass[sel] += extra
+            mode_mass += float(extra.sum())
+            model._mass()
+        else:
+            raise ValueError(f"mass scaling to {target_dt:g} s: the global estimate still short after "
+                             f"{max_rounds} rounds (omega {w:.4g} against {wt:.4g} rad/s)")
+    finally:
+        numba.set_num_threads(saved)
+    report["by_group"]["nodes of the highest modes"] = mode_mass
+    added += mode_mass
+    n_scaled += int(np.sum(model._nodal_added_mass > 0))
+    report.update(added_mass_kg=added, added_fraction=added / mphys_total if mphys_total else 0.0,
+                  n_scaled=n_scaled, rounds=rounds)
+    return report
+
+
 def global_omega(model, x=None, n_iter=100, seed=0):
     """Largest circular frequency of M^-1 K (power iteration, Rayleigh quotient in M)."""
     import numba
@@ -197,12 +258,13 @@ def global_omega(model, x=None, n_iter=100, seed=0):
     if model.n_hex + len(model._mconn) < 4000:
         numba.set_num_threads(1)
     try:
-        return _global_omega(model, x, n_iter, seed)
+        return _global_omega(model, x, n_iter, seed)[0]
     finally:
         numba.set_num_threads(saved)
 
 
-def _global_omega(model, x, n_iter, seed):
+def _global_omega(model, x, n_iter, seed, v0=None):
+    """(omega_max, its mode shape (N, 3)) by power iteration from v0 (random if None)."""
     from .assembly import gather
     from .hex8 import N_HP, hex_forces
     from .membrane import N_MP, membrane_forces
@@ -215,7 +277,7 @@ def _global_omega(model, x, n_iter, seed):
     free[model._bc[0] != 0] = 0.0
     m = model.nodal_mass
     if not np.any(free > 0):
-        return 0.0
+        return 0.0, np.zeros((N, 3))
     nt = max(model._nt, 1)
     E = model.n_hex
     H = np.zeros((E, nt, 6))
@@ -252,13 +314,13 @@ def _global_omega(model, x, n_iter, seed):
         return fn.copy()
 
     rng = np.random.default_rng(seed)
-    v = rng.standard_normal((N, 3)) * free
+    v = (rng.standard_normal((N, 3)) if v0 is None else np.array(v0, dtype=np.float64)) * free
     msafe = np.where(m > 0, m, 1.0)
     lam = 0.0
     for _ in range(n_iter):
         nv = np.max(np.abs(v))
         if nv == 0:
-            return 0.0
+            return 0.0, v
         v /= nv
         eps = 1e-7 * Lmin
         Kv = -(force(x + eps * v) - force(x - eps * v)) / (2 * eps)
@@ -266,4 +328,4 @@ def _global_omega(model, x, n_iter, seed):
         vm = np.sum(m[:, None] * v * v)
         lam = float(np.sum(m[:, None] * v * y) / vm) if vm > 0 else 0.0
         v = y
-    return math.sqrt(max(lam, 0.0))
+    return math.sqrt(max(lam, 0.0)), v
