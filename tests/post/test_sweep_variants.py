@@ -64,3 +64,27 @@ def test_set_on_a_swept_key_is_refused(tmp_path):
     for key in ("vehicle.speed_kmh", "tyre.mesh.tread_layers"):
         res = runner.invoke(app, ["sweep", str(sw), "--out", str(tmp_path / "o"), "--set", f"{key}=1"])
         assert res.exit_code == 2 and key in res.output and "sweep file sets it" in res.output
+
+
+def test_points_that_fold_different_prony_terms_are_named(tmp_path):
+    """Each run folds against its own simulated time: points that fold different terms are
+    different models, and the sweep says which (post/sweep.prony_fold_mismatch)."""
+    import json as json_
+
+    import h5py
+
+    from tirerr_cli.post.sweep import prony_fold_mismatch
+
+    def point(name, folded):
+        d = tmp_path / name
+        d.mkdir()
+        with h5py.File(d / "sim.h5", "w") as f:
+            f.attrs["meta_json"] = json_.dumps({"prony_folded": folded})
+        return d
+
+    slow = point("speed_kmh-30", {"tread": [63.3]})
+    same = point("speed_kmh-60", {"tread": [63.3]})
+    assert prony_fold_mismatch([slow, same, tmp_path / "not-run"]) is None
+    fast = point("speed_kmh-90", {"tread": [6.3, 63.3]})
+    msg = prony_fold_mismatch([slow, same, fast])
+    assert "speed_kmh-90" in msg and "speed_kmh-30, speed_kmh-60" in msg and "prony_fold_factor" in msg

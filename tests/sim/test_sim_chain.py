@@ -86,9 +86,15 @@ def test_simulate_contract_and_checks(upstream, tmp_path):
     assert not (run / "sim_checkpoint.npz").exists()
 
 
-def test_interrupt_and_resume_match_uninterrupted(upstream, tmp_path):
+@pytest.mark.parametrize("scaling", ["nodal", "global"])
+def test_interrupt_and_resume_match_uninterrupted(upstream, tmp_path, scaling):
+    """A target_dt_s over the stable step (7.27 us) adds mass: by either method the scaling is
+    computed once per run on one model, so a resume in the rolling phase gets the same masses
+    bit for bit."""
     _, run = upstream
-    cfg = load_config(ROOT / "configs" / "tiny.yaml", SHORT)  # a shorter roll: three runs here
+    # a shorter roll: three runs here
+    cfg = load_config(ROOT / "configs" / "tiny.yaml",
+                      SHORT + [f"simulation.mass_scaling={scaling}", "simulation.target_dt_s=7.6e-6"])
     (run_short := tmp_path / "up").mkdir()
     _copy_upstream(run, run_short)
     execute(BY_NAME["gen-road"], cfg, run_short, force=True)
@@ -105,6 +111,9 @@ def test_interrupt_and_resume_match_uninterrupted(upstream, tmp_path):
         for k in ("time_s", "x_m", "spindle_fx_n", "spindle_fz_n", "rim_angle_rad"):
             np.testing.assert_array_equal(fa["history"][k][()], fb["history"][k][()])
         np.testing.assert_array_equal(fa["history/energy/total_j"][()], fb["history/energy/total_j"][()])
+        meta = json.loads(fa.attrs["meta_json"])
+        assert meta["mass_scaling"] == scaling and meta["added_mass_fraction"] > 0
+        assert fa.attrs["dt_s"] == cfg.simulation.target_dt_s
 
 
 def test_cleat_force_peaks_grow_with_height(upstream, tmp_path):

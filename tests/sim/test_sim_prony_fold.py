@@ -3,6 +3,7 @@ and where it says so (the kernels' side: tests/solver/test_prony_fold.py)."""
 
 import json
 
+import numpy as np
 import pytest
 
 
@@ -30,8 +31,12 @@ def test_the_tyre_folds_only_terms_beyond_the_factor(tiny_chain):
         meta = json.loads(h.attrs["meta_json"])
     assert meta["prony_window_s"] == pytest.approx(T)
     assert meta["prony_folded"] == folded
-    # a folded model's branches: its materials keep the other terms, in their order
+    # a folded model's branches: the tread keeps its other terms, in their order, and the
+    # folded g leaves the branches' sum (so joins the elastic part 1 - sum g)
     m = fac.build(PhaseSpec("roll", None, "rolling", True), 0.0)
     tread = mats.rubbers["tread"]
-    ng = sum(1 for t in tread.prony_tau_s if t <= f * T)
-    assert any(len(mm.prony_g) == ng for mm in m.materials)
+    keep = np.asarray(tread.prony_tau_s) <= f * T
+    mat = m.materials[fac.material_components.index("tread")]
+    np.testing.assert_array_equal(np.asarray(mat.prony_tau), np.asarray(tread.prony_tau_s)[keep])
+    np.testing.assert_array_equal(np.asarray(mat.prony_g), np.asarray(tread.prony_g)[keep])
+    assert float(np.sum(mat.prony_g)) < float(np.sum(tread.prony_g))

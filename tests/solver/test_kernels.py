@@ -331,7 +331,8 @@ def test_mass_scaling_by_the_global_mode_reaches_the_target_with_less_mass():
     rep_n = nodal.mass_scale(target)
     glob = build()
     rep_g = glob.mass_scale(target, method="global")
-    assert rep_g["method"] == "global" and rep_g["rounds"] >= 1
+    assert rep_g["method"] == "global"
+    assert rep_g["by_group"]["nodes of the highest modes"] > 0
     assert 0 < rep_g["added_mass_kg"] < rep_n["added_mass_kg"]
     assert glob.stable_dt()["dt"] >= 0.99 * target
     assert glob.dt == target
@@ -340,6 +341,27 @@ def test_mass_scaling_by_the_global_mode_reaches_the_target_with_less_mass():
     np.testing.assert_array_equal(again.nodal_mass, glob.nodal_mass)
     with pytest.raises(ValueError, match="nodal or global"):
         build().mass_scale(target, method="modal")
+
+
+def test_global_mass_scaling_finds_every_cluster_of_fast_modes():
+    """Two cord patches far apart, one stiffer: once the first patch's mode has its mass, the
+    other patch's mode is the highest, though the last mode vector hardly holds it; the method
+    must still meet the target on the whole mesh (stable_dt from a fresh start decides)."""
+    X, conn = box_mesh(12, 4, 2, 0.12, 0.04, 0.01)
+    top = 2 * 13 * 5
+    def patch(i0):
+        return np.array([[i0, i0 + 1, i0 + 14, i0 + 13], [i0 + 1, i0 + 2, i0 + 15, i0 + 14]]) + top
+
+    for e_b in (150e9, 185e9):
+        m = Model(X)
+        m.add_hexes(conn, m.add_material(Material(**MAT)))
+        m.add_membranes(patch(0), 200e9, 0.2e-6, 1e-3, 1.5, angle_deg=30.0)
+        m.add_membranes(patch(9), e_b, 0.2e-6, 1e-3, 1.5, angle_deg=30.0)
+        target = 1.5 * m.stable_dt()["dt"]
+        m.mass_scale(target, method="global")
+        assert m.stable_dt()["dt"] >= 0.99 * target, e_b
+        added = m._nodal_added_mass
+        assert added[np.unique(patch(0))].sum() > 0 and added[np.unique(patch(9))].sum() > 0
 
 
 def test_smooth_ramp_amplitude():

@@ -164,6 +164,29 @@ def sim_wall_s(run_dir: Path) -> float | None:
     return None if v is None else round(float(v), 1)
 
 
+def prony_fold_mismatch(run_dirs: list[Path]) -> str | None:
+    """A warning when the points fold different Prony terms (simulation.prony_fold_factor acts
+    on each run's own simulated time, which falls with speed): across such points the model
+    changes, not only the condition. None when every point with a sim.h5 folds the same terms."""
+    import h5py
+
+    seen: dict[str, list[str]] = {}
+    for d in run_dirs:
+        try:
+            with h5py.File(Path(d) / "sim.h5", "r") as f:
+                meta = json.loads(f.attrs["meta_json"]) if "meta_json" in f.attrs else {}
+        except OSError:
+            continue
+        folded = json.dumps(meta.get("prony_folded", {}), sort_keys=True)
+        seen.setdefault(folded, []).append(Path(d).name)
+    if len(seen) < 2:
+        return None
+    return ("the sweep's points fold different Prony terms (each folds tau > prony_fold_factor x its own "
+            "simulated time), so they differ in model as well as condition: "
+            + "; ".join(f"{', '.join(names)}: {folded}" for folded, names in seen.items())
+            + "; raise simulation.prony_fold_factor or set it to null for this sweep")
+
+
 def run_sweep(path: Path, sets: list[str], out: Path | None, force: bool, scheduler: str | None) -> Path:
     sw, base = load_sweep(path)
     base_cfg = load_config(base, sets)  # validates the base once, before launching anything
@@ -196,6 +219,9 @@ def run_sweep(path: Path, sets: list[str], out: Path | None, force: bool, schedu
     keys = point_keys(sw)
     for r in rows:
         log.info("  %s: %s", point_id({k: r[k] for k in keys}), r["status"])
+    mismatch = prony_fold_mismatch([root / point_id(a) for a in points])
+    if mismatch:
+        log.warning("%s", mismatch)
     summary = write_summary(root, keys, rows)
     try:
         from .sweep_report import build_sweep_report

@@ -86,7 +86,11 @@ def spin_inertia(model) -> tuple[float, float]:
 def _static(cfg, work: Path, factors) -> tuple[list[dict], dict, SimpleNamespace]:
     from .stage import SimulationRun
 
-    ctx = SimpleNamespace(cfg=cfg, run_dir=work, inputs_sha256="characterize", extra={})
+    # the modal test runs inflation + modal_duration_s on these models' inflated state: the
+    # Prony folding of every sub-run must cover it (the same fold set, so the same state)
+    extra = {"prony_window_min_s": 1.5 * cfg.simulation.inflation_time_s
+             + cfg.characterization.modal_duration_s}
+    ctx = SimpleNamespace(cfg=cfg, run_dir=work, inputs_sha256="characterize", extra=extra)
     sr = SimulationRun(ctx)
     st_inf = sr._phase_inflate(None)
     meta_inf = dict(sr.meta)
@@ -94,7 +98,7 @@ def _static(cfg, work: Path, factors) -> tuple[list[dict], dict, SimpleNamespace
     W = cfg.vehicle.wheel_load_n
     for k in factors:
         cfg_k = _cfg_with(cfg, vehicle__wheel_load_n=float(k * W))
-        r = SimulationRun(SimpleNamespace(cfg=cfg_k, run_dir=work, inputs_sha256="characterize", extra={}))
+        r = SimulationRun(SimpleNamespace(cfg=cfg_k, run_dir=work, inputs_sha256="characterize", extra=extra))
         r.meta = {**meta_inf, "phase": "load", "load_start": True}
         r.meta.pop("load_end_step", None)
         st = r._phase_load({key: np.array(v, copy=True) for key, v in st_inf.items()})

@@ -80,7 +80,7 @@ class SimulationCfg(Strict):
     # how target_dt_s adds mass: "nodal" by the nodal estimate (every node a steel cord passes:
     # 4.6 % of the quick-start tyre for 4 us, 78 % of the paper tyre for 6 us); "global" guided
     # by the assembled mesh's highest modes (solver/timestep.mass_scale_global: 0.9 % of the
-    # paper tyre for 6 us, 1.5 % for 6.3 us, the hexes' own limit)
+    # paper tyre for 6 us, 1.6 % for 6.3 us, the hexes' own limit)
     mass_scaling: Literal["nodal", "global"] = "nodal"
     # Flanagan-Belytschko stiffness kappa (1 = exact pure bending of a cube).  0.25, not the
     # 0.1 of metal crash models: at 0.1 the stiff apex compound, squeezed between main ply and

@@ -47,7 +47,8 @@ class SimulationRun:
         self.mats = load_materials(rd / "materials.h5")
         self.road = load_road(rd / "road.h5")
         self.fac = TyreModelFactory(self.cfg, self.mesh, self.mats, self.road)
-        self.fac.prony_window_s = simulated_time_s(self.cfg, self.road)
+        self.fac.prony_window_s = max(simulated_time_s(self.cfg, self.road),
+                                      float(ctx.extra.get("prony_window_min_s", 0.0)))
         self._check_road_covers_tread(rd / "road.h5")
         self.ckpt_path = rd / "sim_checkpoint.npz"
         self.hist: dict[str, list[np.ndarray]] = {}
@@ -98,9 +99,23 @@ class SimulationRun:
         target = sim.target_dt_s
         if target is not None and target > est["dt"] and self._mass_scaling is not None:
             m.set_mass_scaling(*self._mass_scaling, target)   # every phase's model: one mesh
+            m.set_dt(target)
         elif target is not None and target > est["dt"]:
-            ms = m.mass_scale(target, safety=sim.time_step_safety, method=sim.mass_scaling)
-            self._mass_scaling = (m._hex_density_scale.copy(), m._nodal_added_mass.copy())
+            # computed once, on one fixed model (the run's own damping, rim held), so that every
+            # phase, and a resume at any phase, gets the same masses
+            ref = self.fac.build(PhaseSpec("mass", None, "held", False))
+            try:
+                ms = ref.mass_scale(target, safety=sim.time_step_safety, method=sim.mass_scaling)
+            except ValueError as exc:
+                raise ConfigError(f"simulation.target_dt_s = {target:g} s: {exc}; lower target_dt_s or "
+                                  "leave it unset") from None
+            self._mass_scaling = (ref._hex_density_scale.copy(), ref._nodal_added_mass.copy())
+            m.set_mass_scaling(*self._mass_scaling, target)
+            reached = m.stable_dt(safety=sim.time_step_safety)["dt"]
+            if reached < 0.99 * target:
+                raise ConfigError(f"simulation.target_dt_s = {target:g} s: after mass scaling "
+                                  f"({sim.mass_scaling}) the stable step is {reached:.3g} s; lower "
+                                  "target_dt_s or leave it unset")
             if ms["added_fraction"] > MAX_ADDED_MASS_FRACTION:
                 raise ConfigError(
                     f"simulation.target_dt_s = {target:g} s needs {100 * ms['added_fraction']:.0f} % added "

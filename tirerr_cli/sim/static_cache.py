@@ -33,7 +33,7 @@ log = logging.getLogger("tirerr")
 
 ENV = "TIRERR_STATIC_CACHE"
 # meta the inflate and load steps write before the load step's end (restored on a hit)
-_RUN_OWN = ("inputs_sha256", "wall_s", "phase", "rig")
+_RUN_OWN = ("inputs_sha256", "wall_s", "phase", "rig", "prony_window_s")
 
 
 def cache_dir() -> Path | None:

@@ -206,6 +206,11 @@ def _axpby4(a, x, b, y):
 
 
 @njit(**JIT_FAST)
+def _scale4(a, x):
+    return (a * x[0], a * x[1], a * x[2], a * x[3])
+
+
+@njit(**JIT_FAST)
 def _dot4(x, y):
     return x[0] * y[0] + x[1] * y[1] + x[2] * y[2] + x[3] * y[3]
 
@@ -330,9 +335,9 @@ def hourglass_forces(x, conn, hB, V0, L, zold, Hh, chunk_lo, chunk_hi, chunk_mat
             zb = (z4, z5, z6, z7)
             zc = (z8, z9, z10, z11)
             ae += 0.5 * fel * (_dot4(za, za) + _dot4(zb, zb) + _dot4(zc, zc))
-            qa = _axpby4(fel, za, 0.0, za)
-            qb = _axpby4(fel, zb, 0.0, zb)
-            qc = _axpby4(fel, zc, 0.0, zc)
+            qa = _scale4(fel, za)
+            qb = _scale4(fel, zb)
+            qc = _scale4(fel, zc)
             if nact > 0:
                 dza = _axpby4(1.0, za, -1.0, _row4(zold, e, 0))
                 dzb = _axpby4(1.0, zb, -1.0, _row4(zold, e, 4))

@@ -198,7 +198,7 @@ def mass_scale_global(model, target_dt, safety=0.9, share=0.05, max_rounds=80):
     confined to them down to the target, (omega / omega_t)^2 x 1.02 their mass; the power
     iteration restarts from the last mode. In a tyre the nodal estimate adds mass to every node
     a steel cord passes (78 % of the paper tyre's mass for 6 us); the highest modes live on a
-    few crown nodes (1917 nodes, 1.5 % of the mass for 6.3 us).
+    few crown nodes (1958 nodes, 1.6 % of the mass for 6.3 us).
 
     Returns mass_scale's report with ``method`` and ``rounds``."""
     import numba
@@ -225,13 +225,26 @@ def mass_scale_global(model, target_dt, safety=0.9, share=0.05, max_rounds=80):
     saved = numba.get_num_threads()
     if model.n_hex + len(model._mconn) < 4000:
         numba.set_num_threads(1)
-    v, rounds, mode_mass = None, 0, 0.0
+    rng = np.random.default_rng(1)
+    v, rounds, mode_mass, fresh = None, 0, 0.0, 0
     try:
         for k in range(1, max_rounds + 1):
-            w, v = _global_omega(model, None, 120 if v is None else 40, 0, v)
             rounds = k
-            if w <= wt * 1.0001:
+            if v is None:
+                w, v = _global_omega(model, None, 120, fresh)
+            else:
+                # restart from the last mode with noise: after its nodes got mass, the modes
+                # elsewhere must still be present in the start vector to be found
+                noise = rng.standard_normal(v.shape) * (1e-2 * float(np.max(np.abs(v))))
+                w, v = _global_omega(model, None, 40, 0, v + noise)
+            if not math.isfinite(w):
                 break
+            if w <= wt * 1.0001:
+                # confirm from a fresh random start (the warm start can miss a separate cluster)
+                fresh += 1
+                w, v = _global_omega(model, None, 120, fresh)
+                if w <= wt * 1.0001:
+                    break
             e = (model.nodal_mass[:, None] * v * v).sum(axis=1)
             sel = e >= share * e.max()
             extra = ((w / wt) ** 2 * 1.02 - 1.0) * model.nodal_mass[sel]
@@ -239,8 +252,10 @@ def mass_scale_global(model, target_dt, safety=0.9, share=0.05, max_rounds=80):
             mode_mass += float(extra.sum())
             model._mass()
         else:
+            w = _global_omega(model, None, 120, fresh + 1)[0]
+        if not (math.isfinite(w) and w <= wt * 1.0001):
             raise ValueError(f"mass scaling to {target_dt:g} s: the global estimate still short after "
-                             f"{max_rounds} rounds (omega {w:.4g} against {wt:.4g} rad/s)")
+                             f"{rounds} rounds (omega {w:.4g} against {wt:.4g} rad/s)")
     finally:
         numba.set_num_threads(saved)
     report["by_group"]["nodes of the highest modes"] = mode_mass
