@@ -6,6 +6,8 @@
 # Flanagan-Belytschko form (kappa 0.25) every result before issue 15 used. bulk_50, bulk_100:
 # every rubber's bulk/shear ratio K0/mu0 (default 20, nu = 0.475); a larger ratio stiffens the
 # P wave and so shortens the time step (about sqrt(ratio) where rubber sets it).
+# min_layer_1p2: the paper mesh with min_layer_mm 1.2 and one sidewall layer (the inner liner
+# its own layer, the belt package split), to part those from sidewall_2's second layer.
 name: convergence
 base: ../convergence/base.yaml
 variants:
@@ -15,6 +17,7 @@ variants:
   tread_3: {tyre.mesh.tread_layers: 3}
   sectors_135: {tyre.mesh.circumferential_elements: 135}
   sidewall_2: {tyre.mesh.sidewall_layers: 2, tyre.mesh.min_layer_mm: 1.2}
+  min_layer_1p2: {tyre.mesh.min_layer_mm: 1.2}
   bulk_50:
     materials.rubbers.tread.bulk_to_shear_ratio: 50
     materials.rubbers.sidewall.bulk_to_shear_ratio: 50
