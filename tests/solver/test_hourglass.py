@@ -203,3 +203,84 @@ def test_compliance_is_the_inverse_form_and_the_kernel_books_it():
     from_energy_coords(el.H[0, 0].copy(), A, B, C, nu, *sc, h_new)
     ref = dt * 0.25 / (g * tau) * compliance_form(h_old + h_new, A, B, C, V, E, nu, Ep, MU)
     assert part[HG_VD] == pytest.approx(ref, rel=1e-12)
+
+def _reference_forces(x, X0, hB, V0, Lh, mu, K, g, tau, dt, zold, Hh):
+    """The kernel's formulas evaluated plainly per element (numpy and the array helpers
+    to_energy_coords / from_energy_coords, not the kernel's scalar and tuple algebra):
+    frame, amplitudes, energy coordinates, the exact Prony recursion, forces through the FB
+    vectors g_alpha,a = h_alpha(a) - sum_j xi_j(a) hB_alpha,j. Returns slots, (AE, Prony
+    work, dissipation), the new zold and Hh."""
+    from tirerr_cli.solver.constitutive import prony_coeffs
+    from tirerr_cli.solver.hex8 import HG
+    from tirerr_cli.solver.hourglass import energy_scales, from_energy_coords, to_energy_coords
+
+    E, nu, Ep = moduli(mu, K)
+    fel = 1.0 - sum(g)
+    coef = [prony_coeffs(dt, gi, ti) for gi, ti in zip(g, tau)]
+    slots = np.zeros((8 * len(x), 3))
+    ae = w_pr = vd = 0.0
+    zn, Hn = zold.copy(), Hh.copy()
+    for e, xe in enumerate(x):
+        G = xe.T @ XI                                   # columns: sums of x weighted by xi, eta, zeta
+        e1 = G[:, 0] / np.linalg.norm(G[:, 0])
+        e2 = G[:, 1] - (G[:, 1] @ e1) * e1
+        e2 /= np.linalg.norm(e2)
+        R = np.array([e1, e2, np.cross(e1, e2)])        # rows: the corotated frame
+        gam = HG - hB[e] @ XI.T                         # (4, 8)
+        q = gam @ xe / 8.0                              # (4, 3): q_alpha
+        d = (q @ R.T).ravel()                           # index 3 alpha + i
+        sc = energy_scales(V0[e], E, nu, Ep, mu)
+        z = np.empty(12)
+        to_energy_coords(d, *Lh[e], nu, *sc, z)
+        ae += 0.5 * fel * z @ z
+        qq = fel * z
+        dz = z - zold[e]
+        for i, (a_, b_) in enumerate(coef):
+            hn = a_ * Hh[e, i] + b_ * dz
+            u = Hh[e, i] + hn
+            vd += dt * 0.25 / (g[i] * tau[i]) * u @ u
+            w_pr += 0.5 * u @ dz
+            qq += hn
+            Hn[e, i] = hn
+        zn[e] = z
+        p = np.empty(12)
+        from_energy_coords(qq, *Lh[e], nu, *sc, p)
+        Q = p.reshape(4, 3) @ R / 8.0                   # (4, 3): Q_alpha / 8 in global axes
+        slots[8 * e:8 * e + 8] = -(gam.T @ Q)
+    return slots, (ae, w_pr, vd), zn, Hn
+
+
+def test_kernel_with_prony_branches_matches_a_plain_reference():
+    """Distorted, moving elements with two Prony branches over three steps: the kernel's
+    slots, all three partials (stored energy, branch work, dissipation) and both histories
+    equal the plain per-element evaluation above to 1e-11."""
+    from tirerr_cli.solver.hourglass import HG_WPRONY
+
+    rng = np.random.default_rng(21)
+    n = 5
+    X0 = np.stack([X + 1e-3 * rng.standard_normal(X.shape) for _ in range(n)])
+    conn = np.arange(8 * n).reshape(n, 8)
+    Xall = X0.reshape(-1, 3)
+    ref = hex8.reference_data(Xall, conn)
+    Lh = half_lengths(Xall, conn)
+    g, tau = (0.3, 0.15), (2e-4, 5e-3)
+    matp = _matp(g)
+    pg, pt = np.array([g]), np.array([tau])
+    zold, Hh = np.zeros((n, N_HGC)), np.zeros((n, 2, N_HGC))
+    zr, Hr = zold.copy(), Hh.copy()
+    dt = 5e-5
+    for step in range(3):
+        x = X0 + (0.3 + 0.2 * step) * 1e-3 * rng.standard_normal(X0.shape)
+        slots, part = np.zeros((8 * n, 3)), np.zeros((1, N_HGP))
+        hourglass_forces(np.ascontiguousarray(x.reshape(-1, 3)), conn, ref["hB"], ref["V0"], Lh, zold, Hh,
+                         np.array([0]), np.array([n]), np.array([0]), np.array([1]), matp, pg, pt, dt,
+                         slots, part, True)
+        s_ref, (ae, w_pr, vd), zr, Hr = _reference_forces(x, X0, ref["hB"], ref["V0"], Lh, MU, K, g, tau,
+                                                          dt, zr, Hr)
+        np.testing.assert_allclose(slots, s_ref, rtol=0, atol=1e-11 * np.abs(s_ref).max())
+        np.testing.assert_allclose(zold, zr, rtol=1e-11, atol=1e-11 * np.abs(zr).max())
+        np.testing.assert_allclose(Hh, Hr, rtol=1e-11, atol=1e-11 * np.abs(Hr).max())
+        assert part[0, HG_AE] == pytest.approx(ae, rel=1e-11)
+        assert part[0, HG_WPRONY] == pytest.approx(w_pr, rel=1e-9, abs=1e-12 * ae)
+        assert part[0, HG_VD] == pytest.approx(vd, rel=1e-11)
+        assert step == 0 or abs(w_pr) > 0 and vd > 0
