@@ -136,6 +136,8 @@ def run_cmd(
     set_: Optional[List[str]] = SetOpt,
     out: Optional[Path] = OutOpt,
     force: bool = ForceOpt,
+    resume: bool = typer.Option(False, "--resume", help="Continue an interrupted simulate stage from "
+                                "RUN/sim_checkpoint.npz when there is one (refused if its inputs changed)."),
     verbose: bool = VerboseOpt,
 ) -> None:
     """Every stage in order, skipping those whose inputs are unchanged; then the report."""
@@ -144,7 +146,10 @@ def run_cmd(
         cfg, run_dir = _load(config, set_, out, verbose)
         t0 = time.perf_counter()
         for stage in pipeline(cfg):
-            execute(stage, cfg, run_dir, force=force, skip_unchanged=True)
+            extra = {}
+            if stage.name == "simulate" and resume and (run_dir / "sim_checkpoint.npz").is_file():
+                extra["resume"] = True
+            execute(stage, cfg, run_dir, force=force, skip_unchanged=True, **extra)
         from .report.html import build_report
 
         path = build_report(cfg, run_dir)

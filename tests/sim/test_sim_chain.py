@@ -116,6 +116,31 @@ def test_interrupt_and_resume_match_uninterrupted(upstream, tmp_path, scaling):
         assert fa.attrs["dt_s"] == cfg.simulation.target_dt_s
 
 
+def test_run_resume_continues_an_interrupted_simulate(upstream, tmp_path):
+    """`tirerr run --resume` (what a sweep passes to a point that has a checkpoint) goes on from
+    sim_checkpoint.npz: the histories equal an uninterrupted run's, bit for bit."""
+    from typer.testing import CliRunner
+
+    from tirerr_cli.cli import app
+
+    _, run = upstream
+    cfg = load_config(ROOT / "configs" / "tiny.yaml", SHORT)
+    a, b = tmp_path / "a", tmp_path / "b"
+    for d in (a, b):
+        _copy_upstream(run, d)
+        execute(BY_NAME["gen-road"], cfg, d, force=True)
+    execute(BY_NAME["simulate"], cfg, a)
+    with pytest.raises(KeyboardInterrupt):
+        execute(BY_NAME["simulate"], cfg, b, stop_at_step=6000)
+    sets = [a_ for s_ in SHORT for a_ in ("--set", s_)]
+    res = CliRunner().invoke(app, ["run", str(ROOT / "configs" / "tiny.yaml"), "--out", str(b), *sets, "--resume"])
+    assert res.exit_code == 0, res.output
+    assert "resuming from" in res.output and not (b / "sim_checkpoint.npz").exists()
+    with h5py.File(a / "sim.h5") as fa, h5py.File(b / "sim.h5") as fb:
+        for k in ("time_s", "spindle_fx_n", "spindle_fz_n"):
+            np.testing.assert_array_equal(fa["history"][k][()], fb["history"][k][()])
+
+
 def test_cleat_force_peaks_grow_with_height(upstream, tmp_path):
     """The paper's validation (P Figs 4-6) on the tiny tyre: a 25 mm wide cleat, 30 km/h;
     the vertical and longitudinal spindle force peaks grow with the cleat height and Fx

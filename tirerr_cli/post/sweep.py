@@ -130,6 +130,8 @@ def run_point(base: str, assign: dict, sets: list[str], out_dir: str, threads: i
     cmd += ["--set", f"name={Path(out_dir).name}"]
     if force:
         cmd.append("--force")
+    elif (Path(out_dir) / "sim_checkpoint.npz").is_file():
+        cmd.append("--resume")   # a point interrupted with its sweep goes on where it stopped
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, env=env, capture_output=True, text=True)
     wall = time.perf_counter() - t0
