@@ -137,7 +137,8 @@ def run_cmd(
     out: Optional[Path] = OutOpt,
     force: bool = ForceOpt,
     resume: bool = typer.Option(False, "--resume", help="Continue an interrupted simulate stage from "
-                                "RUN/sim_checkpoint.npz when there is one (refused if its inputs changed)."),
+                                "RUN/sim_checkpoint.npz when there is one (afresh, with a warning, if "
+                                "its inputs changed)."),
     verbose: bool = VerboseOpt,
 ) -> None:
     """Every stage in order, skipping those whose inputs are unchanged; then the report."""
@@ -148,7 +149,7 @@ def run_cmd(
         for stage in pipeline(cfg):
             extra = {}
             if stage.name == "simulate" and resume and (run_dir / "sim_checkpoint.npz").is_file():
-                extra["resume"] = True
+                extra.update(resume=True, resume_or_fresh=True)
             execute(stage, cfg, run_dir, force=force, skip_unchanged=True, **extra)
         from .report.html import build_report
 

@@ -139,6 +139,13 @@ def test_run_resume_continues_an_interrupted_simulate(upstream, tmp_path):
     with h5py.File(a / "sim.h5") as fa, h5py.File(b / "sim.h5") as fb:
         for k in ("time_s", "spindle_fx_n", "spindle_fz_n"):
             np.testing.assert_array_equal(fa["history"][k][()], fb["history"][k][()])
+    # a checkpoint of other inputs is stale: `run --resume` starts afresh and says so
+    with pytest.raises(KeyboardInterrupt):
+        execute(BY_NAME["simulate"], cfg, a, stop_at_step=3000, force=True)
+    res = CliRunner().invoke(app, ["run", str(ROOT / "configs" / "tiny.yaml"), "--out", str(a), *sets,
+                                   "--set", "vehicle.speed_kmh=40", "--resume"])
+    assert res.exit_code == 0, res.output
+    assert "starting afresh" in res.output and "resuming from" not in res.output
 
 
 def test_cleat_force_peaks_grow_with_height(upstream, tmp_path):

@@ -156,6 +156,13 @@ class SimulationRun:
             if not self.ckpt_path.is_file():
                 raise ConfigError(f"--resume: no checkpoint at {self.ckpt_path}; run without --resume")
             state, hist, meta = checkpoint.load(self.ckpt_path)
+            stale = (meta.get("inputs_sha256") != self.ctx.inputs_sha256
+                     or meta.get("state_layout", 1) != STATE_LAYOUT)
+            if stale and self.ctx.extra.get("resume_or_fresh"):
+                # `tirerr run --resume` (and a sweep's point): a checkpoint of other inputs or of
+                # another state layout is stale, not an error
+                log.warning("%s was made with other inputs or code: starting afresh", self.ckpt_path)
+                return self.run(False)
             if meta.get("inputs_sha256") != self.ctx.inputs_sha256:
                 raise ConfigError(f"--resume: {self.ckpt_path} was made with other inputs (config, materials, mesh "
                                   "or road changed since); run with --force to start afresh")
