@@ -17,6 +17,7 @@ import math
 from pathlib import Path
 
 from ..artefacts import read_artefact, read_json
+from ..sim.tyre import format_folded
 
 AUDIT_LIMIT = 0.05       # |energy audit| against the signed metric (PHYSICS §5)
 DRIFT_LIMIT = 0.01       # |ETOTAL - ETOTAL(0)| / largest energy term (PHYSICS §3)
@@ -171,8 +172,7 @@ def summary_card(cfg, run_dir: Path, anchors: dict[str, str]) -> str | None:
     if meta.get("prony_folded"):
         rows.append(("Prony terms acting as springs (relaxation time over simulation.prony_fold_factor x "
                      f"the run's {float(meta.get('prony_window_s', math.nan)):.3g} s)",
-                     html.escape("; ".join(f"{k} {', '.join(f'{t:.3g}' for t in v)} s"
-                                           for k, v in meta["prony_folded"].items()))))
+                     html.escape(format_folded(meta["prony_folded"]))))
     window = str(res.get("calc_window", ""))
     if window.startswith("partial"):
         rows.append(("calculation window", "less than one revolution: a check run, not a result"))

@@ -21,7 +21,7 @@ import numpy as np
 from ..artefacts import read_config_yaml
 from ..config import validate
 from .inputs import load_materials, load_mesh, load_road
-from .tyre import PhaseSpec, TyreModelFactory, simulated_time_s
+from .tyre import PhaseSpec, TyreModelFactory, format_folded, simulated_time_s
 
 
 def _time(model, n_steps: int) -> float:
@@ -212,8 +212,7 @@ def format_tyre_bench(res: dict) -> str:
     lines = [f"tyre step of {res['run']}: {res['n_hex']} hexes, {res['n_membranes']} membranes, "
              f"{res['n_nodes']} nodes, hourglass {res['hourglass_form']}"]
     folded = res.get("prony_folded") or {}
-    lines.append("  Prony terms folded: " + ("; ".join(
-        f"{k} {', '.join(f'{t:.3g}' for t in v)} s" for k, v in folded.items()) if folded else "none"))
+    lines.append("  Prony terms folded: " + (format_folded(folded) if folded else "none"))
     for nt, r in res["threads"].items():
         lines.append(f"  {nt} thread(s): {r['step_ms']:.3f} ms per step "
                      f"(hex {r['hex_ns_per_element']:.0f} ns per element)")

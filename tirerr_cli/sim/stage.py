@@ -23,7 +23,7 @@ from . import checkpoint, start, static_cache
 from .frames import FrameStore
 from .inputs import load_materials, load_mesh, load_road
 from .progress import RunProgress
-from .tyre import PhaseSpec, TyreModelFactory, roll_distance_m, simulated_time_s
+from .tyre import PhaseSpec, TyreModelFactory, format_folded, roll_distance_m, simulated_time_s
 
 log = logging.getLogger("tirerr")
 
@@ -60,11 +60,11 @@ class SimulationRun:
         if folded:
             log.info("Prony terms folded into the elastic part (tau > %g x the run's %.3g s): %s",
                      self.cfg.simulation.prony_fold_factor, self.fac.prony_window_s,
-                     "; ".join(f"{k} {', '.join(f'{t:.3g}' for t in v)} s" for k, v in folded.items()))
+                     format_folded(folded))
         self.frames = FrameStore()
         self._tangent = None  # d(chi)/d(theta) of the loaded shape, set by the load step
         self._static_key = None  # the static-state cache key (sim/static_cache.py), when one is used
-        self._mass_scaling = None  # (hex density scale, nodal added mass) of the first model, when scaled
+        self._mass_scaling = None  # (hex density scale, nodal added mass), once computed (_scaled_masses)
         self._stop = False
         self.stop_at_step = ctx.extra.get("stop_at_step")
         self.wall0 = time.perf_counter()
@@ -97,41 +97,8 @@ class SimulationRun:
         self.meta.setdefault("dt_estimate_s", est["dt"])
         self.meta.setdefault("dt_critical", {k: (float(v) if np.isscalar(v) else v) for k, v in est.items()})
         target = sim.target_dt_s
-        if target is not None and target > est["dt"] and self._mass_scaling is not None:
-            m.set_mass_scaling(*self._mass_scaling, target)   # every phase's model: one mesh
-            m.set_dt(target)
-        elif target is not None and target > est["dt"]:
-            # computed once, on one fixed model (the run's own damping, rim held), so that every
-            # phase, and a resume at any phase, gets the same masses
-            ref = self.fac.build(PhaseSpec("mass", None, "held", False))
-            try:
-                ms = ref.mass_scale(target, safety=sim.time_step_safety, method=sim.mass_scaling)
-            except ValueError as exc:
-                raise ConfigError(f"simulation.target_dt_s = {target:g} s: {exc}; lower target_dt_s or "
-                                  "leave it unset") from None
-            self._mass_scaling = (ref._hex_density_scale.copy(), ref._nodal_added_mass.copy())
-            m.set_mass_scaling(*self._mass_scaling, target)
-            reached = m.stable_dt(safety=sim.time_step_safety)["dt"]
-            if reached < 0.99 * target:
-                raise ConfigError(f"simulation.target_dt_s = {target:g} s: after mass scaling "
-                                  f"({sim.mass_scaling}) the stable step is {reached:.3g} s; lower "
-                                  "target_dt_s or leave it unset")
-            if ms["added_fraction"] > MAX_ADDED_MASS_FRACTION:
-                raise ConfigError(
-                    f"simulation.target_dt_s = {target:g} s needs {100 * ms['added_fraction']:.0f} % added "
-                    f"mass (at most {100 * MAX_ADDED_MASS_FRACTION:.0f} %; the stable step is "
-                    f"{est['dt']:.3g} s): lower target_dt_s or leave it unset")
-            self.meta["added_mass_fraction"] = float(ms["added_fraction"])
-            self.meta["mass_scaling"] = sim.mass_scaling
-            self.meta["added_mass_by_group"] = {k: float(v) for k, v in ms["by_group"].items()}
-            if bool(self.mesh.attrs.get("refined_arc", False)) and not getattr(self, "_arc_mass_warned", False):
-                self._arc_mass_warned = True  # once a run, whichever phase builds the first model
-                # the short elements set the step, so the mass lands on the refined arc: the
-                # tread that meets the cleat (quick-start cleat, 8 mm arc: 6.6 % of the tyre's
-                # mass there moved the Fx peak by 13 %)
-                log.warning("simulation.target_dt_s = %g s adds %.1f %% of the tyre's mass, most of it on "
-                            "the refined arc (tyre.mesh.refine_arc) that meets the obstacle; leave "
-                            "target_dt_s unset for a cleat run", target, 100 * ms["added_fraction"])
+        if target is not None and target > est["dt"]:
+            m.set_mass_scaling(*self._scaled_masses(target, est["dt"]), target)   # every phase: one mesh
             m.set_dt(target)
         else:
             self.meta.setdefault("added_mass_fraction", 0.0)
@@ -139,6 +106,42 @@ class SimulationRun:
         if self.cfg.simulation.threads:
             m.num_threads = self.cfg.simulation.threads
         return m
+
+    def _scaled_masses(self, target: float, dt_stable: float):
+        """(hex density scale, nodal added mass) for simulation.target_dt_s, computed once per
+        run on one fixed model (the run's own damping, rim held), so that every phase, and a
+        resume at any phase, gets the same masses; checked and booked in meta."""
+        if self._mass_scaling is not None:
+            return self._mass_scaling
+        sim = self.cfg.simulation
+        ref = self.fac.build(PhaseSpec("mass", None, "held", False))
+        try:
+            ms = ref.mass_scale(target, safety=sim.time_step_safety, method=sim.mass_scaling)
+        except ValueError as exc:
+            raise ConfigError(f"simulation.target_dt_s = {target:g} s: {exc}; lower target_dt_s or "
+                              "leave it unset") from None
+        reached = ref.stable_dt(safety=sim.time_step_safety)["dt"]
+        if reached < 0.99 * target:
+            raise ConfigError(f"simulation.target_dt_s = {target:g} s: after mass scaling "
+                              f"({sim.mass_scaling}) the stable step is {reached:.3g} s; lower "
+                              "target_dt_s or leave it unset")
+        if ms["added_fraction"] > MAX_ADDED_MASS_FRACTION:
+            raise ConfigError(
+                f"simulation.target_dt_s = {target:g} s needs {100 * ms['added_fraction']:.0f} % added "
+                f"mass (at most {100 * MAX_ADDED_MASS_FRACTION:.0f} %; the stable step is "
+                f"{dt_stable:.3g} s): lower target_dt_s or leave it unset")
+        self.meta["added_mass_fraction"] = float(ms["added_fraction"])
+        self.meta["mass_scaling"] = sim.mass_scaling
+        self.meta["added_mass_by_group"] = {k: float(v) for k, v in ms["by_group"].items()}
+        if bool(self.mesh.attrs.get("refined_arc", False)):
+            # the short elements set the step, so the mass lands on the refined arc: the tread
+            # that meets the cleat (quick-start cleat, 8 mm arc: 6.6 % of the tyre's mass there
+            # moved the Fx peak by 13 %)
+            log.warning("simulation.target_dt_s = %g s adds %.1f %% of the tyre's mass, most of it on "
+                        "the refined arc (tyre.mesh.refine_arc) that meets the obstacle; leave "
+                        "target_dt_s unset for a cleat run", target, 100 * ms["added_fraction"])
+        self._mass_scaling = (ref._hex_density_scale.copy(), ref._nodal_added_mass.copy())
+        return self._mass_scaling
 
     def _append(self, store, h: dict):
         for k, v in h.items():
@@ -156,19 +159,19 @@ class SimulationRun:
             if not self.ckpt_path.is_file():
                 raise ConfigError(f"--resume: no checkpoint at {self.ckpt_path}; run without --resume")
             state, hist, meta = checkpoint.load(self.ckpt_path)
-            stale = (meta.get("inputs_sha256") != self.ctx.inputs_sha256
-                     or meta.get("state_layout", 1) != STATE_LAYOUT)
-            if stale and self.ctx.extra.get("resume_or_fresh"):
-                # `tirerr run --resume` (and a sweep's point): a checkpoint of other inputs or of
-                # another state layout is stale, not an error
-                log.warning("%s was made with other inputs or code: starting afresh", self.ckpt_path)
-                return self.run(False)
+            stale = None
             if meta.get("inputs_sha256") != self.ctx.inputs_sha256:
-                raise ConfigError(f"--resume: {self.ckpt_path} was made with other inputs (config, materials, mesh "
-                                  "or road changed since); run with --force to start afresh")
-            if meta.get("state_layout", 1) != STATE_LAYOUT:
-                raise ConfigError(f"--resume: {self.ckpt_path} holds solver state of layout {meta.get('state_layout', 1)}, "
-                                  f"this tirerr reads layout {STATE_LAYOUT}; run with --force to start afresh")
+                stale = (f"--resume: {self.ckpt_path} was made with other inputs (config, materials, mesh "
+                         "or road changed since)")
+            elif meta.get("state_layout", 1) != STATE_LAYOUT:
+                stale = (f"--resume: {self.ckpt_path} holds solver state of layout {meta.get('state_layout', 1)}, "
+                         f"this tirerr reads layout {STATE_LAYOUT}")
+            if stale and self.ctx.extra.get("resume_or_fresh"):
+                # `tirerr run --resume` (and a sweep's point): a stale checkpoint is not an error
+                log.warning("%s: starting afresh", stale)
+                return self.run(False)
+            if stale:
+                raise ConfigError(f"{stale}; run with --force to start afresh")
             self.meta = meta
             self.hist = {k[5:]: [v] for k, v in hist.items() if k.startswith("roll/")}
             self.pre_hist = {k[4:]: [v] for k, v in hist.items() if k.startswith("pre/")}

@@ -77,6 +77,11 @@ def simulated_time_s(cfg, road: RoadProfile) -> float:
             + roll_distance_m(road) / (cfg.vehicle.speed_kmh / 3.6))
 
 
+def format_folded(folded: dict[str, list[float]]) -> str:
+    """The folded Prony terms as one line: "tread 63.3 s; sidewall 26.7 s"."""
+    return "; ".join(f"{k} {', '.join(f'{t:.3g}' for t in v)} s" for k, v in folded.items())
+
+
 class TyreModelFactory:
     """Builds a solver Model for a phase; all phases have the same structure, so a state from
     one phase loads into the next."""
