@@ -9,7 +9,7 @@ SURFACES ?= smooth_runway rough_runway
 SWEEP_BASE ?= configs/quickstart.yaml
 PYTEST_ARGS ?=
 
-.PHONY: test test-fast run bench lint clean verify sweep paper paper-status paper-quick paper-flat cleats characterize convergence transverse install
+.PHONY: test test-fast run bench lint clean verify sweep paper paper-status paper-quick paper-flat cleats characterize convergence transverse install roughness roughness-status
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -65,6 +65,15 @@ paper: $(STAMP)
 paper-status: $(STAMP)
 	$(BIN)/python -m tirerr_cli.post.sweep_archive studies/paper
 	$(BIN)/python -m tirerr_cli.post.sweep_archive studies/paper --ensemble
+
+## make roughness: CRR against IRI over ISO 8608 classes A-E and the smooth runway, 5 seeds, 60 and 90 km/h (the archive studies/roughness gives the finished points in seconds; the rest ~5.7 h on 2 cores)
+roughness: $(STAMP)
+	$(BIN)/tirerr sweep configs/sweeps/roughness.yaml
+
+## make roughness-status: the roughness study so far, from its archive: every point, then the seeds' means with 95 % intervals
+roughness-status: $(STAMP)
+	$(BIN)/python -m tirerr_cli.post.sweep_archive studies/roughness
+	$(BIN)/python -m tirerr_cli.post.sweep_archive studies/roughness --ensemble
 
 ## make characterize: the paper tyre's mass, inertia, stiffness, modes and flat-road loss beside PHYSICS §6
 characterize: $(STAMP)

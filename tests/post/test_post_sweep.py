@@ -15,7 +15,8 @@ pytestmark = pytest.mark.slow
 runner = CliRunner()
 
 CONTRACT_COLS = ["rr_effective_n", "crr_effective", "rr_signed_mean_n", "flat_length_m",
-                 "transition_length_m", "wall_s", "invocation_wall_s", "status"]
+                 "transition_length_m", "crr_signed", "crr_tyre_loss", "crr_damper", "iri_m_per_km",
+                 "contact_loss_fraction", "damper_linear_ratio", "wall_s", "invocation_wall_s", "status"]
 
 
 @pytest.fixture(scope="module")

@@ -2,17 +2,14 @@
 and loaded tyre another point computed gives the same simulation, bit for bit, as one that
 computes it; the key follows what the inflate and load steps read, and not the speed."""
 
-import json
 from pathlib import Path
 
-import h5py
 import numpy as np
 import pytest
 
 from tirerr_cli.config import load_config
 from tirerr_cli.sim import static_cache
 from tirerr_cli.sim.stage import STATE_LAYOUT
-from tirerr_cli.stages import BY_NAME, execute
 
 ROOT = Path(__file__).resolve().parents[2]
 SHORT = ["road.profile=flat", "road.calc_revolutions=0.25", "road.run_out_m=0.0",
@@ -43,30 +40,16 @@ def test_key_ignores_speed_and_follows_load_mesh_and_road(tmp_path):
     assert static_cache.static_key(cfg, tmp_path, -0.7, 0.005, np.zeros(50), STATE_LAYOUT, True) != k
 
 
-def _run(d: Path, src: Path, sets):
-    cfg = load_config(ROOT / "configs" / "tiny.yaml", SHORT + sets)
-    d.mkdir(parents=True, exist_ok=True)
-    for n in ("materials.h5", "mesh.h5"):
-        (d / n).write_bytes((src / n).read_bytes())
-    for st in ("gen-road", "simulate", "postprocess"):
-        execute(BY_NAME[st], cfg, d, force=True)
-    with h5py.File(d / "sim.h5") as f:
-        hist = {}
-        f["history"].visititems(lambda k, v: hist.__setitem__(k, v[()]) if isinstance(v, h5py.Dataset) else None)
-        meta = json.loads(f.attrs["meta_json"])
-    return hist, meta, json.loads((d / "results.json").read_text())
-
-
 @pytest.mark.slow
-def test_reused_state_gives_the_same_run_bit_for_bit(tiny_chain, tmp_path, monkeypatch):
+def test_reused_state_gives_the_same_run_bit_for_bit(tiny_chain, tmp_path, monkeypatch, run_tiny):
     _, src = tiny_chain
-    ref_hist, ref_meta, ref_res = _run(tmp_path / "plain", src, ["vehicle.speed_kmh=60"])
+    ref_hist, ref_meta, ref_res = run_tiny(tmp_path / "plain", src, SHORT + ["vehicle.speed_kmh=60"])
     assert ref_meta["static_state"] == "off"
     monkeypatch.setenv(static_cache.ENV, str(tmp_path / "cache"))
-    _, m30, _ = _run(tmp_path / "p30", src, ["vehicle.speed_kmh=30"])
+    _, m30, _ = run_tiny(tmp_path / "p30", src, SHORT + ["vehicle.speed_kmh=30"])
     assert m30["static_state"] == "computed"
     assert len(list((tmp_path / "cache").glob("*.npz"))) == 1
-    hist, meta, res = _run(tmp_path / "p60", src, ["vehicle.speed_kmh=60"])
+    hist, meta, res = run_tiny(tmp_path / "p60", src, SHORT + ["vehicle.speed_kmh=60"])
     assert meta["static_state"] == "reused"
     assert set(hist) == set(ref_hist)
     for k, v in ref_hist.items():
@@ -78,5 +61,5 @@ def test_reused_state_gives_the_same_run_bit_for_bit(tiny_chain, tmp_path, monke
     # a damaged entry is not an error: the point computes its own loaded state
     for p in (tmp_path / "cache").glob("*.npz"):
         p.write_bytes(b"garbage")
-    _, m_bad, res_bad = _run(tmp_path / "p60b", src, ["vehicle.speed_kmh=60"])
+    _, m_bad, res_bad = run_tiny(tmp_path / "p60b", src, SHORT + ["vehicle.speed_kmh=60"])
     assert m_bad["static_state"] == "computed" and res_bad["crr_effective"] == ref_res["crr_effective"]

@@ -19,7 +19,7 @@ SEED_KEY = "road.seed"
 SPEED_KEY = "vehicle.speed_kmh"
 # CONTRACT: ensemble.csv columns; crr_tyre_loss is added after them (beyond the contract)
 ENSEMBLE_METRICS = ("crr_effective", "crr_signed", "rr_effective_n", "rr_signed_mean_n")
-EXTRA_METRICS = ("crr_tyre_loss",)
+EXTRA_METRICS = ("crr_tyre_loss", "crr_damper", "iri_m_per_km", "contact_loss_fraction", "damper_linear_ratio")
 STATS = ("mean", "std", "ci95_low", "ci95_high")
 
 

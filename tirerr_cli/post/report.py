@@ -259,7 +259,22 @@ def section(cfg, run_dir: Path, fig_dir: Path):
         ["transition length measured / configured (m)", f"{res['transition_length_m']:.2f} / {res['transition_length_configured_m']:.2f}"],
         ["calculation length (m)", f"{res['calc_length_m']:.3f}"],
     ]
+    nan = float("nan")
+    if "iri_m_per_km" in res:   # roughness (issue 34)
+        rows += [
+            ["IRI of the calculation window (m/km, ASTM E1926)", f"{res['iri_m_per_km']:.3g}"],
+            ["CRR of the suspension damper (crr_damper; a vehicle loss, not the tyre's)",
+             f"{res.get('crr_damper', nan):.5f}"],
+            ["share of the window without road contact (contact_loss_fraction)",
+             f"{res.get('contact_loss_fraction', nan):.4f}"],
+            ["FE damper / linear quarter car on the same road (damper_linear_ratio; tyre spring: "
+             f"{res.get('damper_linear_tyre_stiffness_source', 'n/a')})", f"{res.get('damper_linear_ratio', nan):.3f}"],
+        ]
     body = table(["quantity", "value"], rows)
+    if res.get("contact_loss_fraction", 0.0) > 0.01:
+        body += (f"<p class='warn'><b>The tyre left the road for {100 * res['contact_loss_fraction']:.1f} % of the "
+                 "calculation window</b> (more than 1 %): the wheel bounces, and its CRR is that of another "
+                 "regime; a roughness sweep lists this point apart and leaves it out of its IRI fits.</p>")
     ep = res["energy_per_m_j"]
     arows = [[DISSIPATIONS[k], ep[k]] for k in DISSIPATIONS if k in ep]
     arows += [

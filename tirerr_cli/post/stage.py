@@ -77,8 +77,49 @@ def loss_split(per_m, energy: dict, by_component: dict) -> dict:
 
 
 def read_road_attrs(path) -> dict:
+    """road.h5's attributes, with its profile (the track under the axle) as `profile_x_m` and
+    `profile_z_m`."""
     with read_artefact(path) as f:
-        return dict(f.attrs)
+        out = dict(f.attrs)
+        if "profile" in f:
+            out["profile_x_m"] = f["profile/x_m"][()]
+            out["profile_z_m"] = f["profile/z_m"][()]
+    return out
+
+
+def contact_loss_fraction(x, contact_nodes, lo: float, hi: float) -> float:
+    """The share of the window [lo, hi] (of travel x) in which no node of the tyre touches the
+    road: the history's samples are evenly spaced in time, so the share of samples."""
+    inside = (x >= lo) & (x <= hi)
+    if not inside.any():
+        return float("nan")
+    return float(np.mean(np.asarray(contact_nodes)[inside] <= 0))
+
+
+def linear_damper(cfg, checks: dict, road: dict, lo: float, hi: float) -> dict:
+    """The linear quarter car's damper dissipation per metre on this run's road over the window
+    (post/quarter_car.py, PHYSICS §5.5): the run's sprung and unsprung masses, its suspension,
+    the tyre as a point spring of `vehicle.tyre_stiffness_n_per_m` (the tangent characterize
+    measures) or, unset, the run's secant W / deflection. Empty for a rig without a suspension
+    or a road without a profile."""
+    v = cfg.vehicle
+    need = ("chassis_mass_kg", "unsprung_mass_kg")
+    if v.rig != "quarter_car" or "profile_x_m" not in road or any(k not in checks for k in need):
+        return {}
+    from .quarter_car import damper_dissipation_per_m
+
+    k_t = v.tyre_stiffness_n_per_m
+    source = "vehicle.tyre_stiffness_n_per_m"
+    if k_t is None:
+        k_t, source = float(checks.get("vertical_stiffness_n_per_m", float("nan"))), "secant (static state)"
+    if not (k_t > 0):
+        return {}
+    e = damper_dissipation_per_m(
+        road["profile_x_m"], road["profile_z_m"], v.speed_kmh / 3.6, float(checks["chassis_mass_kg"]),
+        float(checks["unsprung_mass_kg"]), v.suspension.stiffness_n_per_m, v.suspension.damping_ns_per_m,
+        float(k_t), lo, hi)
+    return {"damper_linear_per_m_j": e, "damper_linear_tyre_stiffness_n_per_m": float(k_t),
+            "damper_linear_tyre_stiffness_source": source}
 
 
 def compute(cfg, hist: dict, road: dict) -> dict:
@@ -204,6 +245,16 @@ def compute(cfg, hist: dict, road: dict) -> dict:
         "road_seed": int(road.get("seed", cfg.road.seed)),
         "profile": cfg.road.profile,
     }
+    # roughness (issue 34): the road's IRI over the calculation window (gen-road's), the damper's
+    # share over the same Fz, the window's share without contact, the linear quarter car beside it
+    res["iri_m_per_km"] = float(road.get("iri_m_per_km", nan))
+    res["crr_damper"] = loss["suspension_damper"] / fz_n
+    res["contact_loss_fraction"] = (contact_loss_fraction(x, hist["contact_nodes"], lo, hi)
+                                    if "contact_nodes" in hist else nan)
+    lin = linear_damper(cfg, checks, road, lo, hi)
+    res.update(lin)
+    e_lin = lin.get("damper_linear_per_m_j", nan)
+    res["damper_linear_ratio"] = loss["suspension_damper"] / e_lin if e_lin > 0 else nan
     if cfg.road.profile == "cleat" and "unloaded_radius_m" in checks and "loaded_radius_m" in checks:
         from .cleat import cleat_response
 

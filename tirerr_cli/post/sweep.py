@@ -30,13 +30,18 @@ from ..config import ConfigError, load_config
 from ..schema_base import Strict
 from . import sweep_archive
 from .ensemble import write_ensemble_csv
+from .iri_trend import write_iri_trend_csv
 
 log = logging.getLogger("tirerr")
 
 RESULT_KEYS = ("rr_effective_n", "crr_effective", "rr_signed_mean_n", "flat_length_m", "transition_length_m")
-# read into each row for the sweep report only: summary.csv keeps the contract's columns
-EXTRA_KEYS = ("crr_signed", "crr_tyre_loss", "fz_n", "fz_static_n", "fx_std_n", "fx_gaussian_abs_mean_n",
-              "fx_peak_frequency_hz", "loss_per_m_j")
+# summary.csv's columns after the contract's first ones (CONTRACT "New names": roughness)
+ROUGHNESS_KEYS = ("crr_signed", "crr_tyre_loss", "crr_damper", "iri_m_per_km", "contact_loss_fraction",
+                  "damper_linear_ratio")
+SUMMARY_KEYS = RESULT_KEYS + ROUGHNESS_KEYS
+# read into each row for the sweep report only
+EXTRA_KEYS = ROUGHNESS_KEYS + ("fz_n", "fz_static_n", "fx_std_n", "fx_gaussian_abs_mean_n",
+                               "fx_peak_frequency_hz", "loss_per_m_j", "damper_linear_per_m_j")
 
 
 class SweepCfg(Strict):
@@ -334,7 +339,7 @@ def _run_and_archive(job: tuple, archive: Path | None, results_sha: str | None, 
 
 def write_summary(root: Path, keys: list[str], rows: list[dict]) -> Path:
     # wall_s: the simulation's own wall time (sim.h5); invocation_wall_s: the last `tirerr run`
-    cols = keys + list(RESULT_KEYS) + ["wall_s", "invocation_wall_s", "status"]
+    cols = keys + list(SUMMARY_KEYS) + ["wall_s", "invocation_wall_s", "status"]
     lines = [",".join(cols)]
     for r in rows:
         lines.append(",".join("" if r.get(c) is None else str(r.get(c)) for c in cols))
@@ -342,6 +347,8 @@ def write_summary(root: Path, keys: list[str], rows: list[dict]) -> Path:
     # mean, standard deviation and Student-t 95 % interval over seeds, per remaining grid
     # condition (PHYSICS §5.3; CONTRACT ensemble.csv)
     write_ensemble_csv(root, keys, rows)
+    # CRR against the roads' IRI per speed, where the points' IRIs differ (post/iri_trend.py)
+    write_iri_trend_csv(root, keys, rows)
     return path
 
 

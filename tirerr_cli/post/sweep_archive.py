@@ -169,6 +169,8 @@ def table(archive: Path) -> str:
 
 
 ENSEMBLE_COLS = ("crr_effective", "crr_signed", "crr_tyre_loss")
+# a roughness study's records carry these too (issue 34): shown where any record has them
+ROUGHNESS_COLS = ("iri_m_per_km", "crr_damper", "contact_loss_fraction", "damper_linear_ratio")
 
 
 def ensemble_table(archive: Path) -> str:
@@ -181,12 +183,14 @@ def ensemble_table(archive: Path) -> str:
     the order the records' names list them, where the sweep report takes the grid's).
     Markdown; empty when the archive holds no record."""
     from .ensemble import ensemble_rows, slope_text, speed_trend, two_level_differences
+    from .iri_trend import trend_rows, trend_text
 
     recs = records(archive)
     if not recs:
         return ""
     keys = list(recs[0][0])
     rows = [{**row, **point} for point, row, _ in recs]
+    cols = ENSEMBLE_COLS + tuple(c for c in ROUGHNESS_COLS if any(r.get(c) is not None for r in rows))
     gkeys, ens = ensemble_rows(rows, keys)
     # numbers in numeric order (30 before 120), names in text order
     ens.sort(key=lambda e: tuple((0, e[k], "") if isinstance(e[k], (int, float)) else (1, 0, str(e[k]))
@@ -196,12 +200,19 @@ def ensemble_table(archive: Path) -> str:
         mean, lo, hi = e[f"{m}_mean"], e[f"{m}_ci95_low"], e[f"{m}_ci95_high"]
         return f"{mean:.5g}" if math.isnan(lo) else f"{mean:.5g} [{lo:.5g}, {hi:.5g}]"
 
-    lines = ["| " + " | ".join([*gkeys, "seeds", *(f"{m} mean [95 % CI]" for m in ENSEMBLE_COLS)]) + " |",
-             "|" + "---|" * (len(gkeys) + 1 + len(ENSEMBLE_COLS))]
+    lines = ["| " + " | ".join([*gkeys, "seeds", *(f"{m} mean [95 % CI]" for m in cols)]) + " |",
+             "|" + "---|" * (len(gkeys) + 1 + len(cols))]
     for e in ens:
         lines.append("| " + " | ".join([*(str(e[k]) for k in gkeys), str(e["n_seeds"]),
-                                        *(cell(e, m) for m in ENSEMBLE_COLS)]) + " |")
+                                        *(cell(e, m) for m in cols)]) + " |")
     lines.append("")
+    if "iri_m_per_km" in cols:   # CRR against IRI per speed, as iri_trend.csv gives it
+        for t in trend_rows(rows, keys):
+            q = {"yes": "; quadratic term needed at 95 %", "no": "; quadratic term not needed at 95 %"}.get(
+                t["quadratic_needed"], "")
+            lines.append(f"- {t['metric']} at {t['speed_kmh']:g} km/h against IRI: slope "
+                         f"{t['slope_per_iri']:.4g} per m/km [{t['slope_ci95_low']:.4g}, {t['slope_ci95_high']:.4g}], "
+                         f"{trend_text(t)}{q}")
     for m in ENSEMBLE_COLS:
         for cond, res in sorted(speed_trend(rows, keys, m).items(), key=lambda kv: str(kv[0])):
             lines.append(f"- {m}, {', '.join(str(c) for c in cond) or 'all'} ({res['n_seeds']} seeds with every "

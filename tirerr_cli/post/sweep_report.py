@@ -248,13 +248,17 @@ def build_sweep_report(root: Path, keys: list[str], rows: list[dict]) -> Path:
     figs += _loss_stack(rows, keys, rep)
     figs += _history_overlay(rows, keys, rep)
     cols = keys + ["rr_effective_n", "crr_effective", "rr_signed_mean_n", "crr_signed", "crr_tyre_loss",
+                   "crr_damper", "iri_m_per_km", "contact_loss_fraction", "damper_linear_ratio",
                    "fz_n", "flat_length_m", "wall_s", "invocation_wall_s", "status"]
 
     def fig_html(items):
         return "".join(f"<figure><img src='{png}' alt='{html.escape(cap)}'><figcaption>"
                        f"{html.escape(cap)}</figcaption></figure>" for png, cap in items)
 
-    body = "<section id='summary'>" + fig_html(lead) + _ensemble_section(rows, keys) + "</section>"
+    from .sweep_roughness import section as roughness_section
+
+    body = ("<section id='summary'>" + fig_html(lead) + _ensemble_section(rows, keys)
+            + roughness_section(rows, keys, rep) + "</section>")
     body += ("<h2>Points</h2><p>wall_s: the simulation's own wall time (sim.h5); invocation_wall_s: "
              "the last <code>tirerr run</code> of the point, which skips the stages whose inputs are "
              "unchanged.</p>")

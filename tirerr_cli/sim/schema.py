@@ -38,6 +38,10 @@ class VehicleCfg(Strict):
     suspension: SuspensionCfg = SuspensionCfg()
     rim_mass_kg: float = Field(12.0, gt=0, le=1000)
     rim_inertia_kg_m2: float = Field(0.6, gt=0, le=1000)
+    # the tyre's tangent vertical stiffness at the static load, as `tirerr characterize` measures
+    # it, for postprocess's linear quarter car (post/quarter_car.py; the FE model does not read
+    # it); None: the run's own secant W / deflection, softer (13 % on the quick-start tyre)
+    tyre_stiffness_n_per_m: float | None = Field(None, gt=0, le=1e9)
 
     @model_validator(mode="after")
     def _load_is_possible(self) -> VehicleCfg:

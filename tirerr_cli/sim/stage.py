@@ -18,8 +18,8 @@ import numpy as np
 from ..artefacts import atomic_path
 from ..config import ConfigError
 from ..solver import SolverBlowUp
-from ..solver.integrator import A_WR, SC_EREF, SC_EREFSET, STATE_LAYOUT
-from . import checkpoint, start, static_cache
+from ..solver.integrator import A_WR, IP_MSEARCH, SC_EREF, SC_EREFSET, SC_STEP, STATE_LAYOUT
+from . import checkpoint, roll_cache, start, static_cache
 from .frames import FrameStore
 from .inputs import load_materials, load_mesh, load_road
 from .progress import RunProgress
@@ -64,6 +64,9 @@ class SimulationRun:
         self.frames = FrameStore()
         self._tangent = None  # d(chi)/d(theta) of the loaded shape, set by the load step
         self._static_key = None  # the static-state cache key (sim/static_cache.py), when one is used
+        self._roll_save = None  # (key, step) of the flat rolling start's cache entry to write
+        self._roll_reach = None  # (x where the road departs from level, the contact's reach), m
+        self._roll_off = "off"  # why the flat rolling start is not cached, where it is not
         self._mass_scaling = None  # (hex density scale, nodal added mass), once computed (_scaled_masses)
         self._stop = False
         self.stop_at_step = ctx.extra.get("stop_at_step")
@@ -258,6 +261,8 @@ class SimulationRun:
             self._append(store, h)
             if frames and model.step_count // frame_every != s // frame_every:
                 self.frames.add(model, self.fac, self.meta)
+            if label == "roll" and self._roll_save is not None and model.step_count == self._roll_save[1]:
+                self._save_rolling_start(model)
             if progress is not None:
                 rb_x = float(model._ST.rb_xc[0, 0])
                 progress.update(rb_x - x0, model.step_count)
@@ -271,12 +276,29 @@ class SimulationRun:
                     raise Interrupted(f"interrupted at t = {model.time:.4f} s; checkpoint written: "
                                       f"resume with `tirerr simulate CONFIG --resume`")
 
-    def _checkpoint(self, model):
+    def _histories(self) -> dict:
         hist = {f"roll/{k}": np.concatenate(v) for k, v in self.hist.items()}
         hist.update({f"pre/{k}": np.concatenate(v) for k, v in self.pre_hist.items()})
         hist.update({f"frame/{k}": v for k, v in self.frames.arrays().items()})
+        return hist
+
+    def _checkpoint(self, model):
         self.meta["wall_s"] = self.wall_prev + time.perf_counter() - self.wall0
-        checkpoint.save(self.ckpt_path, model.get_state(), hist, self.meta)
+        checkpoint.save(self.ckpt_path, model.get_state(), self._histories(), self.meta)
+
+    def _save_rolling_start(self, model) -> None:
+        """The flat rolling start's cache entry (sim/roll_cache.py), once no node has come
+        within the contact's reach of the road's first uneven height (checked on the nodes,
+        not only on the axle's nominal travel); else none, with a warning."""
+        key, _ = self._roll_save
+        self._roll_save = None
+        x_dev, node_reach = self._roll_reach
+        x_front = float(model.positions[:, 0].max())
+        if x_front + node_reach > x_dev:
+            log.warning("rolling-start cache: the tyre reaches x = %.3f m, the road departs from level at "
+                        "%.3f m; no entry kept", x_front, x_dev)
+            return
+        roll_cache.save(key, model.get_state(), self._histories(), self.meta)
 
     def _transfer(self, m, st, e_before: float) -> float:
         """Load a state into the next phase's model. A phase switch changes the loads (spring
@@ -426,14 +448,55 @@ class SimulationRun:
         st["qc_v"][0] = st["rb_vc"][0, 2]
         self.meta["rolling_start_energy_j"] = self._transfer(m, st, self.meta["total_end_load_j"])
 
+    def _rolling_start_plan(self, m, load_end_step: int, state_x_axle_m: float):
+        """(key, step) of the flat rolling start's cache entry for this run (sim/roll_cache.py),
+        or None where the cache is off: no cache folder or static key, a height field, a road
+        with sharp vertices, or a flat too short to hold a chunk before the road begins."""
+        if self._static_key is None:
+            self._roll_off = "off (no static-state cache)"
+            return None
+        pl = self.fac.road_polyline(self.meta["road_datum_z_m"])
+        MA = m._model_arrays()
+        if pl.surface is not None or MA.ev_x.shape[0] > 0:
+            self._roll_off = "off (a height field or a road with sharp vertices)"
+            return None
+        i_dev = roll_cache.first_departure_index(pl.z)
+        x_dev = pl.x0 + pl.dx * i_dev
+        m_search = int(MA.ipar[IP_MSEARCH])
+        # the rolling start (_transfer) takes one step; the axle starts where the load left it
+        step = roll_cache.cut_step(load_end_step + 1, float(state_x_axle_m), self.fac.v_m_s, m.dt, x_dev,
+                                   roll_cache.reach_m(self.fac.R0_m, pl.dx, m_search), CHUNK_STEPS)
+        if step is None:
+            self._roll_off = "off (the road departs from level within a chunk of the start)"
+            return None
+        key = roll_cache.roll_key(self._static_key, float(self.cfg.vehicle.speed_kmh), float(m.dt), step,
+                                  float(self.fac.prony_window_s), pl.x0, pl.dx, pl.z[:i_dev])
+        self._roll_reach = (x_dev, roll_cache.node_reach_m(pl.dx, m_search))
+        return key, step
+
     def _phase_roll(self, state):
         m = self._model(PhaseSpec("roll", None, "rolling", True))
         if self.meta.get("roll_start"):
-            self._start_rolling(m, state)
-            self.meta["roll_start"] = False
-            self.meta["roll_start_step"] = m.step_count
-            self.meta["roll_start_time_s"] = m.time
-            self.meta["roll_x0_m"] = float(m.get_state()["rb_xc"][0, 0])
+            plan = self._rolling_start_plan(m, int(state["scal"][SC_STEP]), float(state["rb_xc"][0, 0]))
+            hit = roll_cache.load(plan[0]) if plan is not None else None
+            if hit is not None:
+                state, hist, meta = hit
+                self.meta.update(meta)
+                self.meta.update(phase="roll", roll_start=False, rolling_state="reused",
+                                 static_state="reused")
+                self.hist = {k[5:]: [v] for k, v in hist.items() if k.startswith("roll/")}
+                self.pre_hist = {k[4:]: [v] for k, v in hist.items() if k.startswith("pre/")}
+                self.frames = FrameStore.from_arrays({k[6:]: v for k, v in hist.items() if k.startswith("frame/")})
+                m.set_state(state)
+                log.info("flat rolling start from the sweep's cache (%s, to step %d)", plan[0][:12], plan[1])
+            else:
+                self._start_rolling(m, state)
+                self.meta["roll_start"] = False
+                self.meta["roll_start_step"] = m.step_count
+                self.meta["roll_start_time_s"] = m.time
+                self.meta["roll_x0_m"] = float(m.get_state()["rb_xc"][0, 0])
+                self.meta["rolling_state"] = self._roll_off if plan is None else "computed"
+                self._roll_save = plan
         else:
             m.set_state(state)
         dist = roll_distance_m(self.road)
