@@ -46,24 +46,6 @@ def _random_grid(nu=23, nv=7, du=0.01, v0=-0.03, dv=0.01, seed=3):
     return u, v, z
 
 
-@pytest.fixture
-def tirerr_log():
-    """Records of the tirerr logger, whatever earlier tests did to its propagation."""
-    records: list[logging.LogRecord] = []
-
-    class Keep(logging.Handler):
-        def emit(self, record):
-            records.append(record)
-
-    logger = logging.getLogger("tirerr")
-    h, old = Keep(level=logging.DEBUG), logger.level
-    logger.addHandler(h)
-    logger.setLevel(logging.DEBUG)
-    yield records
-    logger.removeHandler(h)
-    logger.setLevel(old)
-
-
 # --- 1. the shipped sample ---------------------------------------------------------------
 
 
@@ -213,7 +195,22 @@ def test_crg_without_pycrg(monkeypatch, tmp_path):
     )
 
 
-def test_crg_nan_is_refused_not_filled(tmp_path, pycrg):
+def _opencrg_keep_last(z):
+    """OpenCRG's grid_nan_mode 2 (crgLoaderHandleNaNs, c-api/baselib/src/crgLoader.c) written
+    out independently: per cross section, each NaN takes the height of its neighbour at lower
+    v, and NaN at the lowest v (before any height) the first height above them."""
+    z = np.array(z, dtype=float)
+    for row in z:
+        for j in range(1, row.size):
+            if np.isnan(row[j]):
+                row[j] = row[j - 1]
+        for j in range(row.size - 1, 0, -1):
+            if np.isnan(row[j - 1]) and not np.isnan(row[j]):
+                row[j - 1] = row[j]
+    return z
+
+
+def test_crg_nan_is_kept_as_nan_or_filled_by_an_opencrg_mode(tmp_path, pycrg):
     # pycrg.write allows NaN only at the left and right borders of a cross section (roads of
     # varying width); OpenCRG's default modifiers would fill them with the last valid value
     u, v, z = _random_grid()
@@ -222,24 +219,30 @@ def test_crg_nan_is_refused_not_filled(tmp_path, pycrg):
     pycrg.write(p, z, 0.01, v)
     with pycrg.DataSet.open(p) as ds:  # the default reading fills them ...
         assert np.isfinite(ds.grid().z).all()
-    _raises(  # ... tirerr does not
-        lambda: read_crg(p),
-        f"road.file {p}:",
-        "3 of 161 grid heights are NaN",
-        f"u = {u[5]:.6g} m, v = {v[0]:.6g} m",
-    )
+    g = read_crg(p)  # ... tirerr keeps them: the road decides where a height is needed
+    assert np.array_equal(np.isnan(g.z_m), np.isnan(z))
+    np.testing.assert_array_equal(g.z_m[~np.isnan(z)], _f32(z)[~np.isnan(z)])
+    last = read_crg(p, "keep_last").z_m
+    np.testing.assert_array_equal(last, _opencrg_keep_last(_f32(z)))
+    assert last[7, -1] == last[7, -3] and last[5, 0] == last[5, 1]  # the fill is not a no-op
+    zero = read_crg(p, "set_zero").z_m
+    np.testing.assert_array_equal(zero, np.where(np.isnan(z), 0.0, _f32(z)))
+    with pytest.raises(ValueError, match="nan_mode"):
+        read_crg(p, "refuse")  # the road's default, not an OpenCRG mode
 
 
-def test_crg_curved_reference_line_is_refused(tmp_path, pycrg):
+def test_crg_curved_reference_line_is_read_on_its_grid_with_one_warning(tmp_path, tirerr_log, pycrg):
     u, v, z = _random_grid()
     p = tmp_path / "curved.crg"
     pycrg.write(p, z, 0.01, v, phi=np.linspace(0.0, 0.05, u.size - 1))
-    _raises(
-        lambda: read_crg(p),
-        f"road.file {p}: the reference line is curved",
-        "heading changes by 0.05 rad",
-        "straight along x",
-    )
+    g = read_crg(p)
+    np.testing.assert_array_equal(g.z_m, _f32(z))  # the (u, v) grid as stored
+    np.testing.assert_array_equal(g.u_m, u)
+    warned = [r.getMessage() for r in tirerr_log if r.levelno == logging.WARNING]
+    assert len(warned) == 1, warned
+    for part in (f"road.file {p}: the reference line is curved", "heading changes by 0.05 rad",
+                 "(u, v) grid", "its curvature is not"):
+        assert part in warned[0], (part, warned[0])
 
 
 def test_crg_non_uniform_v_and_units_are_refused(tmp_path, pycrg):

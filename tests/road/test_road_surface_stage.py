@@ -70,15 +70,22 @@ def test_a_crg_file_and_the_same_grid_as_csv_give_the_same_road(tmp_path, pycrg)
     # the strip under the tyre (±0.55 W = ±129 mm, one column beyond): y = -0.14 .. 0.14 m
     y = a["surface/y_m"]
     assert y[0] == pytest.approx(-0.14) and y[-1] == pytest.approx(0.14)
-    # the heights are the file's, shifted to the end of the flat length, zero on the flat
+    # the heights are the file's less their mean under the tyre (the datum: the strip's
+    # columns, over the cross sections the road's 3.63 m after the flat length interpolates
+    # between), shifted to the end of the flat length, zero on the flat
     with h5py.File(tmp_path / "a" / "road.h5") as f:
         flat, fade = f.attrs["flat_length_m"], f.attrs["fade_in_length_m"]
+        rough = f.attrs["calc_start_m"] + f.attrs["calc_length_m"] + f.attrs["run_out_m"] - flat
         assert f.attrs["transverse"] == "measured"
+    used_rows = g.u_m <= rough + 0.01 - 1e-9
+    strip_cols = np.abs(v) <= 0.14 + 1e-9
+    datum = np.mean(g.z_m[np.ix_(used_rows, strip_cols)])
+    assert abs(datum) > 1e-5  # a datum the check below can see
     x = a["surface/x_m"]
     assert np.all(a["surface/z_m"][x < flat] == 0.0)
     after = np.flatnonzero(x > flat + fade + 0.05)[:20]
     j = int(np.argmin(np.abs(v - y[3])))
-    ref = np.interp(x[after] - flat, g.u_m, g.z_m[:, j])
+    ref = np.interp(x[after] - flat, g.u_m, g.z_m[:, j]) - datum
     assert np.allclose(a["surface/z_m"][after, 3], ref, atol=1e-12)
     # the profile is the centre track
     c = int(np.argmin(np.abs(y)))
@@ -104,23 +111,15 @@ def test_the_coherent_road_has_no_surface_and_the_isotropic_one_has(tmp_path):
     assert np.std(zs[rough, 0] - zs[rough, -1]) > 0.1 * np.std(zs[rough, y.size // 2])
 
 
-def _one_line_exit_2(res, *parts):
-    assert res.exit_code == 2, res.output
-    out = " ".join(res.output.split())
-    assert "Traceback" not in res.output
-    for p in parts:
-        assert p in out, (p, out)
-
-
-def test_bad_3d_input_exits_2_naming_the_file(tmp_path, pycrg):
+def test_bad_3d_input_exits_2_naming_the_file(tmp_path, pycrg, one_line_exit_2):
     junk = tmp_path / "junk.crg"
     junk.write_bytes(b"\x00\x01not a crg file\xff" * 50)
-    _one_line_exit_2(_gen(tmp_path, _cfg(tmp_path, {"profile": "crg", "file": str(junk)}), "a"),
+    one_line_exit_2(_gen(tmp_path, _cfg(tmp_path, {"profile": "crg", "file": str(junk)}), "a"),
                      "junk.crg", "OpenCRG")
     u, v, z = _grid(nu=1201, nv=11)  # 0.1 m wide: narrower than the tyre
     narrow = tmp_path / "narrow.crg"
     pycrg.write(narrow, z, 0.01, -0.05 + 0.01 * np.arange(11))
-    _one_line_exit_2(_gen(tmp_path, _cfg(tmp_path, {"profile": "crg", "file": str(narrow)}), "b"),
+    one_line_exit_2(_gen(tmp_path, _cfg(tmp_path, {"profile": "crg", "file": str(narrow)}), "b"),
                      "narrow.crg", "road.crg.lateral_offset_m")
     u, v, z = _grid(nu=1201)
     z = z.copy()
@@ -129,19 +128,19 @@ def test_bad_3d_input_exits_2_naming_the_file(tmp_path, pycrg):
     nan_csv.write_text("x_m,y_m,z_m\n" + "".join(
         f"{a!r},{b!r},{c!r}\n" for i, a in enumerate(u.tolist()) for j, b in enumerate(v.tolist())
         for c in [float(z[i, j])]))
-    _one_line_exit_2(_gen(tmp_path, _cfg(tmp_path, {"profile": "file", "file": str(nan_csv)}), "c"),
+    one_line_exit_2(_gen(tmp_path, _cfg(tmp_path, {"profile": "file", "file": str(nan_csv)}), "c"),
                      "nan.csv", "finite")
     short = tmp_path / "short.crg"
     u, v, z = _grid(nu=301)
     pycrg.write(short, z, 0.01, v)
-    _one_line_exit_2(_gen(tmp_path, _cfg(tmp_path, {"profile": "crg", "file": str(short)}), "d"),
+    one_line_exit_2(_gen(tmp_path, _cfg(tmp_path, {"profile": "crg", "file": str(short)}), "d"),
                      "short.crg", "long")
-    _one_line_exit_2(_gen(tmp_path, _cfg(tmp_path, {"profile": "cleat", "transverse": "isotropic"}), "e"),
+    one_line_exit_2(_gen(tmp_path, _cfg(tmp_path, {"profile": "cleat", "transverse": "isotropic"}), "e"),
                      "road", "isotropic", "psd")
-    _one_line_exit_2(_gen(tmp_path, _cfg(tmp_path, {"profile": "crg"}), "f"), "road.file", "OpenCRG")
+    one_line_exit_2(_gen(tmp_path, _cfg(tmp_path, {"profile": "crg"}), "f"), "road.file", "OpenCRG")
 
 
-def test_a_grid_csv_with_a_byte_order_mark_is_a_grid_and_a_narrow_one_names_no_crg_key(tmp_path):
+def test_a_grid_csv_with_a_byte_order_mark_is_a_grid_and_a_narrow_one_names_no_crg_key(tmp_path, one_line_exit_2):
     u, v, z = _grid(nu=1201, nv=41)
     text = "x_m,y_m,z_m\n" + "".join(f"{a!r},{b!r},{float(z[i, j])!r}\n" for i, a in enumerate(u.tolist())
                                      for j, b in enumerate(v.tolist()))
@@ -152,5 +151,5 @@ def test_a_grid_csv_with_a_byte_order_mark_is_a_grid_and_a_narrow_one_names_no_c
     narrow.write_text("x_m,y_m,z_m\n" + "".join(
         f"{a!r},{b!r},0.0\n" for a in u.tolist() for b in (-0.05, 0.0, 0.05)))
     res = _gen(tmp_path, _cfg(tmp_path, {"profile": "file", "file": str(narrow)}, "n.yaml"), "b")
-    _one_line_exit_2(res, "narrow.csv", "give a wider grid")
+    one_line_exit_2(res, "narrow.csv", "give a wider grid")
     assert "lateral_offset_m" not in res.output

@@ -14,18 +14,22 @@ How an OpenCRG file is read (:func:`read_crg`):
   header values in ``DataSet.header.road`` (``reference_line_start_phi`` etc.); curvature
   is the heading change per u (``ContactPoint.uv_to_pk``), closed tracks are reported by
   ``closed_track_data()``.
-* Curved reference line: refused. If the heading (unwrapped) changes by more than
-  HEADING_TOL_RAD over the file's length, mapping u to a straight x would bend the road
-  under the tyre, so a curved road (and so every closed track) raises ConfigError. A straight
-  line at any constant heading is fine: u is the distance along it.
+* Curved reference line: read on its (u, v) grid, with one warning. The tyre rolls along u,
+  so the heights are taken as OpenCRG stores them, per cross section at (u, v), and u becomes
+  the straight x of tirerr's road: the roughness is the file's, the road's curvature (the
+  heading change, HEADING_TOL_RAD or more over the file's length, and so every closed track)
+  is not simulated, and the warning says by how much the line turns. A straight line at any
+  constant heading needs no warning: u is the distance along it.
 * Slope and banking: not applied. A grade or a bank is not roughness and the tyre model's
   road is level, so heights are the grid alone, without ``ref_z + bank * v``; a file with a
   non-zero slope or banking gets one warning on the ``tirerr`` logger per read.
 * The file's own modifiers ($ROAD_CRG_MODS, or OpenCRG's defaults when it has none) are
   applied as OpenCRG does (e.g. ``scale_z_grid``), except NaN handling: the default would
   silently fill missing heights with the last valid value, so the grid is opened with
-  modifiers held back, the NaN mode is set to keep NaN, and any NaN left is a ConfigError.
-  The defaults otherwise only move the reference line, which the grid does not depend on.
+  modifiers held back and the NaN mode set to keep NaN (``nan_mode=None``) or to the OpenCRG
+  mode asked for (NAN_MODES). NaN is returned as NaN: the road decides where a missing
+  height matters (:mod:`.surface_roads`, the tyre's band). The defaults otherwise only move
+  the reference line, which the grid does not depend on.
 * Units: OpenCRG's loader ignores the unit strings of the channel definitions, so a file
   declaring its u or long sections in anything but m is refused rather than misread.
 * Precision: OpenCRG keeps elevations in single precision whatever the file format (KDBI
@@ -52,6 +56,8 @@ log = logging.getLogger("tirerr")
 CSV_HEADER = ("x_m", "y_m", "z_m")
 UNIFORM_RTOL = 1e-9  # relative tolerance on the spacing of grid coordinates
 HEADING_TOL_RAD = 1e-3  # largest heading change over a CRG file's length taken as straight
+# OpenCRG's grid NaN modes (crgLoaderHandleNaNs; pycrg.constants), by their road.crg.nan_mode names
+NAN_MODES = ("keep_last", "set_zero")
 PIP_HINT = "pip install 'tirerr[crg]' (or pip install pycrg)"
 _MAX_MESSAGE = 200  # characters of pycrg's reason in an error line
 
@@ -67,7 +73,7 @@ class RoadGrid:
 
     u_m: np.ndarray  # (nu,) along the reference line, strictly increasing, uniform
     v_m: np.ndarray  # (nv,) lateral (left positive), strictly increasing, uniform
-    z_m: np.ndarray  # (nu, nv) heights above the datum, finite
+    z_m: np.ndarray  # (nu, nv) heights above the datum; NaN where a file has no data
     source: str  # where it came from, e.g. "crg: PATH" or "csv: PATH"
 
     def __post_init__(self) -> None:
@@ -83,8 +89,6 @@ class RoadGrid:
                 raise ValueError(f"RoadGrid.{name} must be strictly increasing and uniform")
         if z.shape != (u.size, v.size):
             raise ValueError(f"RoadGrid.z_m must have shape {(u.size, v.size)}, got {z.shape}")
-        if not np.all(np.isfinite(z)):
-            raise ValueError("RoadGrid.z_m must be finite")
         object.__setattr__(self, "u_m", u)
         object.__setattr__(self, "v_m", v)
         object.__setattr__(self, "z_m", z)
@@ -168,14 +172,21 @@ def _import_pycrg():
     return pycrg
 
 
-def read_crg(path: str | os.PathLike) -> RoadGrid:
-    """The elevation grid of an OpenCRG file (any of its formats) as a RoadGrid in m.
+def read_crg(path: str | os.PathLike, nan_mode: str | None = None, warn: bool = True) -> RoadGrid:
+    """The elevation grid of an OpenCRG file (any of its formats) as a RoadGrid in m, NaN
+    where the file has no height, or filled by OpenCRG's own grid NaN mode `nan_mode`
+    (one of NAN_MODES; OpenCRG's grid_nan_offset stays at its default, 0). `warn=False` leaves
+    out the warnings on curvature, slope and banking (a second read of the same file).
 
     See the module docstring for what is taken from the file and what is refused.
     """
     pycrg = _import_pycrg()
     from pycrg import constants as crg_c
 
+    if nan_mode is not None and nan_mode not in NAN_MODES:
+        raise ValueError(f"nan_mode must be None or one of {NAN_MODES}, got {nan_mode!r}")
+    mode = {None: crg_c.GRID_NAN_KEEP, "keep_last": crg_c.GRID_NAN_KEEP_LAST,
+            "set_zero": crg_c.GRID_NAN_SET_ZERO}[nan_mode]
     path = Path(path)
     where = f"road.file {path}"
     warnings: list[str] = []
@@ -188,7 +199,7 @@ def read_crg(path: str | os.PathLike) -> RoadGrid:
     try:
         try:
             with pycrg.DataSet.open(path, apply_modifiers=False) as ds:
-                ds.modifier_set_int(crg_c.MOD_GRID_NAN_MODE, crg_c.GRID_NAN_KEEP)
+                ds.modifier_set_int(crg_c.MOD_GRID_NAN_MODE, mode)
                 ds.modifiers_apply()
                 g = ds.grid()
                 header = ds.header
@@ -225,16 +236,8 @@ def read_crg(path: str | os.PathLike) -> RoadGrid:
     if not _uniform_step(u):  # pycrg builds u from the increment, so only a broken file
         raise ConfigError(f"{where}: its cross sections are not uniformly spaced in u")
 
-    bad = ~np.isfinite(z)
-    if bad.any():
-        iu, iv = (int(i) for i in np.argwhere(bad)[0])
-        raise ConfigError(
-            f"{where}: {int(bad.sum())} of {z.size} grid heights are NaN (missing data), the "
-            f"first at u = {u[iu]:.6g} m, v = {v[iv]:.6g} m; tirerr needs a height at every "
-            "grid point: fill the gaps or crop the grid to the part with data"
-        )
-
-    _check_straight(g, where)
+    if warn:
+        _warn_curved(g, where)
 
     slope = np.asarray(g.slope, dtype=float)
     bank = np.asarray(g.bank, dtype=float)
@@ -245,7 +248,7 @@ def read_crg(path: str | os.PathLike) -> RoadGrid:
         for name, value in (("slope", max_slope), ("banking", max_bank))
         if value > 0
     ]
-    if tilts:
+    if tilts and warn:
         log.warning(
             "%s: the reference line has %s; tirerr ignores it (the tyre's road is level: "
             "heights are the grid's elevations relative to the reference line, a grade or bank "
@@ -260,8 +263,9 @@ def _span(a: np.ndarray) -> str:
     return f"{a[0]:.6g}..{a[-1]:.6g}"
 
 
-def _check_straight(g, where: str) -> None:
-    """Refuse a reference line whose heading changes by more than HEADING_TOL_RAD."""
+def _warn_curved(g, where: str) -> None:
+    """One warning when the reference line's heading changes by more than HEADING_TOL_RAD:
+    the heights are read on the (u, v) grid, the curvature is not simulated."""
     phi = np.asarray(g.phi, dtype=float)
     ok = np.isfinite(phi)
     if ok.sum() < 2:
@@ -275,17 +279,14 @@ def _check_straight(g, where: str) -> None:
     chord = math.hypot(cx, cy)
     if chord > 0:
         off = float(np.max(np.abs((x - x[0]) * cy - (y - y[0]) * cx)) / chord)
-        leaves = (
-            f" and leaves the straight line from its start to its end by up to {off * 1e3:.4g} mm"
-        )
+        leaves = f", leaving the straight line from its start to its end by up to {off * 1e3:.4g} mm"
     else:  # a closed track ends where it starts
-        leaves = " and ends where it starts (a closed track)"
-    raise ConfigError(
-        f"{where}: the reference line is curved: its heading changes by {turn:.4g} rad "
-        f"({math.degrees(turn):.3g}°) over u = {_span(np.asarray(g.u))} m{leaves}; "
-        "tirerr's road is "
-        f"straight along x (heading change allowed: {HEADING_TOL_RAD:g} rad): give a file with a "
-        "straight reference line"
+        leaves = ", ending where it starts (a closed track)"
+    log.warning(
+        "%s: the reference line is curved (its heading changes by %.4g rad, %.3g°, over u = %s m%s); "
+        "tirerr reads the heights on the file's (u, v) grid and rolls the tyre straight along u: "
+        "the road's roughness is simulated, its curvature is not",
+        where, turn, math.degrees(turn), _span(np.asarray(g.u)), leaves,
     )
 
 
@@ -416,3 +417,102 @@ def resample_along(grid: RoadGrid, xi_m) -> np.ndarray:
     # (1 - t) z0 + t z1 rather than z0 + t (z1 - z0): exact at t = 0 and t = 1, so the clamped
     # ends and the grid's own positions return the stored heights
     return (1.0 - t) * grid.z_m[i] + t * grid.z_m[i + 1]
+
+
+# --- what of a measured grid a road may use -----------------------------------------------
+
+# A height above this is no road surface anywhere (the highest roads are below 6 km; OpenCRG
+# stores heights relative to the reference line, usually within metres): it is a misread value,
+# e.g. a float32 read out of step (near ±3.4e38, FLT_MAX, from NaN's bit pattern shifted).
+MAX_HEIGHT_M = 1e4
+# A step between two neighbouring grid heights (along u or v) above this is no surface a tyre
+# rolls over (a kerb is 0.10-0.15 m, the tyre's section height about 0.14 m): a damaged file,
+# e.g. a binary one whose records slipped by a byte, which gives small-looking heights such as
+# 1e-35 m next to 2 m ones.
+MAX_STEP_M = 0.3
+DAMAGED_HINT = ("a binary OpenCRG file passed through a line-ending conversion reads like this "
+                "(docs/howto/opencrg.md)")
+
+
+def crop_along(grid: RoadGrid, length_m: float) -> RoadGrid:
+    """The cross sections from the grid's first u to the first at or past u0 + length_m (all of
+    them if the grid is shorter): what a road of that length interpolates between."""
+    n = min(grid.u_m.size, max(2, math.ceil(length_m / grid.du_m - 1e-9) + 1))
+    return RoadGrid(grid.u_m[:n], grid.v_m, grid.z_m[:n], grid.source)
+
+
+def band_columns(grid: RoadGrid, half_width_m: float) -> np.ndarray:
+    """Columns of a strip (v_m = y about the track centre) with |y| <= half_width_m, plus the
+    column either side that a bilinear read at ±half_width_m also touches."""
+    tol = UNIFORM_RTOL * grid.dv_m
+    inside = np.abs(grid.v_m) <= half_width_m + tol
+    idx = np.flatnonzero(inside)
+    if idx.size == 0:  # a band narrower than one column: the two columns around y = 0
+        j = int(np.clip(np.searchsorted(grid.v_m, 0.0) - 1, 0, grid.v_m.size - 2))
+        return np.array([j, j + 1])
+    lo = idx[0] - (1 if grid.v_m[idx[0]] > -half_width_m + tol and idx[0] > 0 else 0)
+    hi = idx[-1] + (1 if grid.v_m[idx[-1]] < half_width_m - tol and idx[-1] < grid.v_m.size - 1 else 0)
+    return np.arange(lo, hi + 1)
+
+
+def fill_nearest_along_v(z_m: np.ndarray) -> np.ndarray:
+    """NaN heights replaced by the nearest finite height of the same cross section (row), the
+    one at lower v on a tie; a row with no finite height stays NaN. A copy."""
+    z = np.array(z_m, dtype=float)
+    bad = np.isnan(z)
+    if not bad.any():
+        return z
+    nv = z.shape[1]
+    j = np.broadcast_to(np.arange(nv), z.shape)
+    left = np.maximum.accumulate(np.where(bad, -1, j), axis=1)  # last finite at or before j
+    right = np.minimum.accumulate(np.where(bad, nv, j)[:, ::-1], axis=1)[:, ::-1]
+    d_left = np.where(left >= 0, j - left, nv + 1)
+    d_right = np.where(right < nv, right - j, nv + 1)
+    pick = np.clip(np.where(d_left <= d_right, left, right), 0, nv - 1)
+    rows = np.arange(z.shape[0])[:, None]
+    z[bad] = z[rows, pick][bad]
+    return z
+
+
+def coord(x_m: float) -> str:
+    """A grid coordinate for a message: to the nm, so the rounding of v_right + j dv
+    (-2.8e-17 for 0) does not show."""
+    return f"{round(float(x_m), 9) + 0.0:.6g}"
+
+
+def place(grid: RoadGrid, i: int, j: int, v_offset_m: float = 0.0) -> str:
+    """'u = .. m, v = .. m' of grid point (i, j) in the file's coordinates."""
+    return f"u = {coord(grid.u_m[i])} m, v = {coord(grid.v_m[j] + v_offset_m)} m"
+
+
+def check_heights(grid: RoadGrid, where: str, v_offset_m: float = 0.0) -> None:
+    """Refuse heights no road has: ±inf or |z| > MAX_HEIGHT_M (NaN, missing data, is the band
+    rule's: :mod:`.surface_roads`), with their count and first place (u and v in the file's
+    coordinates: the strip's v_m plus v_offset_m)."""
+    z = grid.z_m
+    bad = np.abs(z) > MAX_HEIGHT_M  # ±inf included, NaN not
+    if bad.any():
+        i, j = (int(k) for k in np.argwhere(bad)[0])
+        raise ConfigError(
+            f"{where}: {int(bad.sum())} of the {z.size} heights under the tyre are not road heights "
+            f"(|z| > {MAX_HEIGHT_M:g} m), the first {z[i, j]:.6g} m at "
+            f"{place(grid, i, j, v_offset_m)}; {DAMAGED_HINT}")
+
+
+def check_steps(grid: RoadGrid, where: str, v_offset_m: float = 0.0) -> None:
+    """Refuse steps of more than MAX_STEP_M between neighbouring grid points (along u or v),
+    with their count and the first (in u, then v)."""
+    z = grid.z_m
+    du, dv = np.abs(np.diff(z, axis=0)), np.abs(np.diff(z, axis=1))
+    n = int((du > MAX_STEP_M).sum() + (dv > MAX_STEP_M).sum())
+    if n:
+        firsts = [(int(a), int(b), d, (1, 0)) for d, (a, b) in
+                  ((du, w[0]) for w in [np.argwhere(du > MAX_STEP_M)] if w.size)]
+        firsts += [(int(a), int(b), d, (0, 1)) for d, (a, b) in
+                   ((dv, w[0]) for w in [np.argwhere(dv > MAX_STEP_M)] if w.size)]
+        i, j, d, (si, sj) = min(firsts, key=lambda t: (t[0], t[1]))
+        raise ConfigError(
+            f"{where}: {n} steps of more than {MAX_STEP_M:g} m between neighbouring heights under "
+            f"the tyre, the first {d[i, j]:.4g} m from {z[i, j]:.6g} m at "
+            f"{place(grid, i, j, v_offset_m)} to {z[i + si, j + sj]:.6g} m at "
+            f"{place(grid, i + si, j + sj, v_offset_m)}; no tyre rolls over that, {DAMAGED_HINT}")

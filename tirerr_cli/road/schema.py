@@ -32,7 +32,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field, ValidationInfo, field_validator, model_validator
+from pydantic import Field, ValidationInfo, field_validator, model_serializer, model_validator
 
 from ..schema_base import Strict
 
@@ -85,9 +85,26 @@ class CleatCfg(Strict):
 
 class CrgCfg(Strict):
     """Where the wheel runs on an OpenCRG road: its track centre at v = lateral_offset_m of the
-    file's reference line (v positive to the left, as OpenCRG's)."""
+    file's reference line (v positive to the left, as OpenCRG's); and what to do with missing
+    heights (NaN) inside the tyre's band (road/surface_roads.py): `refuse` (exit 2, the count
+    and the first place), or fill them as OpenCRG's own grid NaN modes do (its loader,
+    crgLoaderHandleNaNs): `keep_last` (grid_nan_mode 2: each NaN takes the height of its
+    neighbour towards the cross section's right, v decreasing, or at the right edge the first
+    height to its left) or `set_zero` (grid_nan_mode 1: 0 m, OpenCRG's grid_nan_offset at its
+    default)."""
 
     lateral_offset_m: float = Field(0.0, ge=-100, le=100)
+    nan_mode: Literal["refuse", "keep_last", "set_zero"] = "refuse"
+
+    @model_serializer(mode="wrap")
+    def _default_nan_mode_left_out(self, handler):
+        # The default is left out of the dump, so the inputs hash (config.section: the dumped
+        # `road`) of every config written before nan_mode existed stays what it was and the
+        # archived studies still match; any other mode enters the hash.
+        data = handler(self)
+        if self.nan_mode == "refuse":
+            data.pop("nan_mode", None)
+        return data
 
 
 class RoadCfg(Strict):

@@ -16,7 +16,8 @@ import numpy as np
 from ..config import ConfigError
 from . import iri as iri_mod
 from .estimate import welch_psd_m3
-from .profiles import Profile, build_profile
+from .placement import Profile
+from .profiles import build_profile
 from .psd import surface_psd
 from .sections import Sections, outer_diameter_m, road_sections
 from .synth import MAX_SAMPLES, record_samples
