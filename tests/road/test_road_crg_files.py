@@ -302,15 +302,18 @@ def test_nan_in_the_band_is_refused_with_count_and_place_or_filled_by_nan_mode(t
         assert res.exit_code == 0, res.output
 
 
-def test_nan_mode_is_in_the_hash_only_when_it_is_not_the_default(tmp_path):
-    base = {"profile": "crg", "file": "x.crg"}
-    default = load_config(_cfg(tmp_path, base, "a.yaml"))
-    assert default.road.crg.nan_mode == "refuse"
-    assert section(default, "road")["crg"] == {"lateral_offset_m": 0.0}  # hashes stay as they were
-    last = load_config(_cfg(tmp_path, {**base, "crg": {"nan_mode": "keep_last"}}, "b.yaml"))
-    assert section(last, "road")["crg"] == {"lateral_offset_m": 0.0, "nan_mode": "keep_last"}
+def test_nan_mode_enters_the_hash_of_measured_roads_only(tmp_path):
+    other = load_config(_cfg(tmp_path, {"profile": "psd"}, "a.yaml"))
+    assert other.road.crg.nan_mode == "refuse"
+    assert section(other, "road")["crg"] == {"lateral_offset_m": 0.0}  # the hash it had
+    for i, extra in enumerate(({"profile": "crg", "file": "x.crg"}, {"profile": "file", "file": "x.csv"})):
+        cfg = load_config(_cfg(tmp_path, extra, f"m{i}.yaml"))
+        assert section(cfg, "road")["crg"] == {"lateral_offset_m": 0.0, "nan_mode": "refuse"}
+    last = load_config(_cfg(tmp_path, {"profile": "crg", "file": "x.crg",
+                                       "crg": {"nan_mode": "keep_last"}}, "b.yaml"))
+    assert section(last, "road")["crg"]["nan_mode"] == "keep_last"
     with pytest.raises(ConfigError, match="nan_mode"):
-        load_config(_cfg(tmp_path, {**base, "crg": {"nan_mode": "fill"}}, "c.yaml"))
+        load_config(_cfg(tmp_path, {"profile": "crg", "file": "x.crg", "crg": {"nan_mode": "fill"}}, "c.yaml"))
 
 
 def test_fill_nearest_along_v():

@@ -96,16 +96,6 @@ class CrgCfg(Strict):
     lateral_offset_m: float = Field(0.0, ge=-100, le=100)
     nan_mode: Literal["refuse", "keep_last", "set_zero"] = "refuse"
 
-    @model_serializer(mode="wrap")
-    def _default_nan_mode_left_out(self, handler):
-        # The default is left out of the dump, so the inputs hash (config.section: the dumped
-        # `road`) of every config written before nan_mode existed stays what it was and the
-        # archived studies still match; any other mode enters the hash.
-        data = handler(self)
-        if self.nan_mode == "refuse":
-            data.pop("nan_mode", None)
-        return data
-
 
 class RoadCfg(Strict):
     profile: Literal["psd", "cleat", "flat", "file", "crg"] = "psd"
@@ -191,3 +181,14 @@ class RoadCfg(Strict):
                 f"(got {self.profile!r}); a measured 3-D road is road.profile: crg or a file with "
                 "header x_m,y_m,z_m")
         return self
+
+    @model_serializer(mode="wrap")
+    def _nan_mode_for_measured_roads_only(self, handler):
+        # crg.nan_mode enters the dump (and so the stage's inputs hash, config.section) only for
+        # the measured roads, whose reading it came with (issue 34: the band rule, the datum):
+        # their road.h5 changed, so their hash does; every other road keeps the hash it had, and
+        # the archived studies still match.
+        data = handler(self)
+        if self.profile not in ("crg", "file"):
+            data["crg"].pop("nan_mode", None)
+        return data
