@@ -32,7 +32,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field, ValidationInfo, field_validator, model_validator
+from pydantic import Field, ValidationInfo, field_validator, model_serializer, model_validator
 
 from ..schema_base import Strict
 
@@ -85,9 +85,16 @@ class CleatCfg(Strict):
 
 class CrgCfg(Strict):
     """Where the wheel runs on an OpenCRG road: its track centre at v = lateral_offset_m of the
-    file's reference line (v positive to the left, as OpenCRG's)."""
+    file's reference line (v positive to the left, as OpenCRG's); and what to do with missing
+    heights (NaN) inside the tyre's band (road/surface_roads.py): `refuse` (exit 2, the count
+    and the first place), or fill them as OpenCRG's own grid NaN modes do (its loader,
+    crgLoaderHandleNaNs): `keep_last` (grid_nan_mode 2: each NaN takes the height of its
+    neighbour towards the cross section's right, v decreasing, or at the right edge the first
+    height to its left) or `set_zero` (grid_nan_mode 1: 0 m, OpenCRG's grid_nan_offset at its
+    default)."""
 
     lateral_offset_m: float = Field(0.0, ge=-100, le=100)
+    nan_mode: Literal["refuse", "keep_last", "set_zero"] = "refuse"
 
 
 class RoadCfg(Strict):
@@ -174,3 +181,14 @@ class RoadCfg(Strict):
                 f"(got {self.profile!r}); a measured 3-D road is road.profile: crg or a file with "
                 "header x_m,y_m,z_m")
         return self
+
+    @model_serializer(mode="wrap")
+    def _nan_mode_for_measured_roads_only(self, handler):
+        # crg.nan_mode enters the dump (and so the stage's inputs hash, config.section) only for
+        # the measured roads, whose reading it came with (issue 34: the band rule, the datum):
+        # their road.h5 changed, so their hash does; every other road keeps the hash it had, and
+        # the archived studies still match.
+        data = handler(self)
+        if self.profile not in ("crg", "file"):
+            data["crg"].pop("nan_mode", None)
+        return data
