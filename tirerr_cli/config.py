@@ -208,7 +208,8 @@ def to_yaml(cfg: Config) -> str:
 # before": at that value the key is left out of the inputs hash, so a config that does not use
 # it keeps the hash, and so the archived answer, it had (tests/frame/test_hash_neutral.py holds
 # the paper study's archive to its configs). Set to anything else, it enters the hash as any
-# key does. `*` stands for any one name (a rubber, a component).
+# key does. `*` stands for any one name (a rubber, a component). (road.crg.nan_mode leaves the
+# dump itself for every road but a measured one: road/schema.py, RoadCfg's serializer.)
 HASH_NEUTRAL: dict[str, Any] = {
     "vehicle.tyre_stiffness_n_per_m": None,
 }
