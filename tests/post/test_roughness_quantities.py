@@ -11,13 +11,13 @@ from tirerr_cli.post import quarter_car
 from tirerr_cli.post.stage import contact_loss_fraction
 
 
-def test_contact_loss_fraction_counts_the_window_samples_without_a_contact_node():
+def test_contact_loss_fraction_counts_the_window_samples_without_road_force():
     x = np.linspace(0.0, 10.0, 101)
-    n = np.full(101, 12)
-    n[[10, 55, 56, 57, 90]] = 0     # lift-offs: one before the window, three in it, one after
-    assert contact_loss_fraction(x, n, 5.0, 8.0) == pytest.approx(3 / 31)
-    assert contact_loss_fraction(x, np.full(101, 3), 5.0, 8.0) == 0.0
-    assert np.isnan(contact_loss_fraction(x, n, 20.0, 30.0))
+    f = np.full(101, 2900.0)
+    f[[10, 55, 56, 57, 90]] = 0.0     # lift-offs: one before the window, three in it, one after
+    assert contact_loss_fraction(x, f, 5.0, 8.0) == pytest.approx(3 / 31)
+    assert contact_loss_fraction(x, np.full(101, 1e-3), 5.0, 8.0) == 0.0
+    assert np.isnan(contact_loss_fraction(x, f, 20.0, 30.0))
 
 
 
@@ -69,9 +69,11 @@ def test_contact_loss_on_a_road_that_throws_the_tyre(tiny_chain, tmp_path):
     h = read_history(tmp_path / "sim.h5")
     lo, hi = res["revolution_bounds_m"][0][0], res["revolution_bounds_m"][-1][1]
     sel = (h["x_m"] >= lo) & (h["x_m"] <= hi)
-    free = float(np.mean(h["contact_force_n"][sel] == 0.0))
+    free = h["contact_force_n"][sel] <= 0.0
     assert res["contact_loss_fraction"] > 0.01
-    assert res["contact_loss_fraction"] == pytest.approx(free, abs=1e-12)
+    assert res["contact_loss_fraction"] == pytest.approx(float(np.mean(free)), abs=1e-12)
+    # the other channel agrees: no node of the tyre touches the road while it carries nothing
+    assert np.all(h["contact_nodes"][sel][free] == 0)
 
 
 def _tiny():

@@ -87,13 +87,15 @@ def read_road_attrs(path) -> dict:
     return out
 
 
-def contact_loss_fraction(x, contact_nodes, lo: float, hi: float) -> float:
-    """The share of the window [lo, hi] (of travel x) in which no node of the tyre touches the
-    road: the history's samples are evenly spaced in time, so the share of samples."""
+def contact_loss_fraction(x, road_force_n, lo: float, hi: float) -> float:
+    """The share of the window [lo, hi] (of travel x) in which the road carries nothing: its
+    normal force on the tyre (node and edge passes together) is zero. The history's samples
+    are evenly spaced in time, so it is the share of samples. (The count of touching nodes
+    alone would miss a tyre held by the edge pass on a road's sharp vertices.)"""
     inside = (x >= lo) & (x <= hi)
     if not inside.any():
         return float("nan")
-    return float(np.mean(np.asarray(contact_nodes)[inside] <= 0))
+    return float(np.mean(np.asarray(road_force_n)[inside] <= 0.0))
 
 
 def linear_damper(cfg, checks: dict, road: dict, lo: float, hi: float) -> dict:
@@ -249,8 +251,7 @@ def compute(cfg, hist: dict, road: dict) -> dict:
     # share over the same Fz, the window's share without contact, the linear quarter car beside it
     res["iri_m_per_km"] = float(road.get("iri_m_per_km", nan))
     res["crr_damper"] = loss["suspension_damper"] / fz_n
-    res["contact_loss_fraction"] = (contact_loss_fraction(x, hist["contact_nodes"], lo, hi)
-                                    if "contact_nodes" in hist else nan)
+    res["contact_loss_fraction"] = contact_loss_fraction(x, hist["contact_force_n"], lo, hi)
     lin = linear_damper(cfg, checks, road, lo, hi)
     res.update(lin)
     e_lin = lin.get("damper_linear_per_m_j", nan)
