@@ -18,6 +18,7 @@ from pathlib import Path
 
 from ..artefacts import read_artefact, read_json
 from ..sim.tyre import format_folded
+from .limits import BANDS, STATIONARITY_LIMIT
 
 AUDIT_LIMIT = 0.05       # |energy audit| against the signed metric (PHYSICS §5)
 DRIFT_LIMIT = 0.01       # |ETOTAL - ETOTAL(0)| / largest energy term (PHYSICS §3)
@@ -81,8 +82,6 @@ def _interval(ens: dict | None, metric: str) -> str:
 
 def checks(res: dict, sim_checks: dict, sim_attrs: dict) -> list[tuple[str, str, bool | None, str, str]]:
     """(check, value, passed or None where it does not apply, section title, why it does not)."""
-    from ..sim.report import BANDS, STATIONARITY_LIMIT
-
     out = []
     a = res.get("energy_audit_relative_error")
     if a is not None:

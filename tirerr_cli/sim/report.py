@@ -8,16 +8,7 @@ from pathlib import Path
 import h5py
 
 from ..artefacts import read_artefact, read_json
-
-# PHYSICS §6 plausibility bands and the check limits
-BANDS = {
-    "vertical_stiffness_n_per_mm": (180.0, 330.0),
-    "static_deflection_mm": (12.0, 17.0),
-    "footprint_length_mm": (110.0, 160.0),
-}
-
-
-STATIONARITY_LIMIT = 0.05  # relative drift of the per-revolution Fx mean and std (PHYSICS §5.3)
+from ..report.limits import BANDS, STATIONARITY_LIMIT
 
 
 def check_rows(c: dict, attrs: dict, res: dict | None = None) -> list[list]:

@@ -47,7 +47,7 @@ import numpy as np
 from numba import njit, prange
 
 from .constitutive import JIT, JIT_FAST, prony_step_coeffs
-from .hexcore import M_K0, M_MU0, M_SUMG, _unwalsh, _walsh7
+from .hexcore import M_K0, M_MU0, M_SUMG, XI, _unwalsh, _walsh7
 
 # per-chunk partial columns
 HG_AE, HG_WPRONY, HG_VD = range(3)
@@ -58,8 +58,6 @@ N_HGC = 12
 
 def half_lengths(X, conn) -> np.ndarray:
     """Reference half-lengths (E, 3): |dX/dxi|, |dX/deta|, |dX/dzeta| at the centroid."""
-    from .hex8 import XI
-
     Xe = X[conn]
     cols = np.einsum("eai,aj->eij", Xe, XI / 8.0)   # dX_i/dxi_j at the centroid
     return np.ascontiguousarray(np.linalg.norm(cols, axis=1))

@@ -2,7 +2,7 @@
 its stiffness against Timoshenko beam theory, and its loss per cycle against a refined mesh
 and the linear-viscoelastic value 2 pi tan(delta) x the peak stored energy.
 
-Registered in verify.CASES (imported at the end of verify.py).
+Registered in verify_common.CASES (verify.py imports this module at its end).
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import numpy as np
 
 from .meshes import box_mesh, select
 from .model import Amplitude, Model
-from .verify import _cantilever, _row, case, rubber
+from .verify_common import _cantilever, _row, case, rubber
 
 # --------------------------------------------------------------------- one-layer stiffness
 ASPECTS = (1, 2, 4)  # element length / thickness of the one-layer cantilevers

@@ -1,7 +1,7 @@
 """Verification of the road-edge contact pass (contact_edges.py): one hexahedron on a ridge
 narrower than its edge, resting and sliding.
 
-Registered in verify.CASES (imported at the end of verify.py).
+Registered in verify_common.CASES (verify.py imports this module at its end).
 """
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ import numpy as np
 
 from .meshes import box_mesh, select
 from .model import Model, Road
-from .verify import _row, case, rubber
+from .verify_common import _row, case, rubber
 
 A_M, B_M, H_M = 0.04, 0.02, 0.01      # the element: 40 mm along x, 20 mm across, 10 mm high
 RIDGE_W_M, RIDGE_H_M = 0.008, 0.002   # 8 mm wide (a fifth of the element), 2 mm high

@@ -2,7 +2,7 @@
 rubber ring rolling on its hub under a quarter car (the integration of rig, contact and
 rubber).
 
-Registered in verify.CASES (imported at the end of verify.py).
+Registered in verify_common.CASES (verify.py imports this module at its end).
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import numpy as np
 
 from .meshes import box_mesh, select
 from .model import Amplitude, Model, Road
-from .verify import _row, _zero_crossings, case, rubber
+from .verify_common import _row, _zero_crossings, case, rubber
 
 
 # ------------------------------------------------------------------------------- rigid body
