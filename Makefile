@@ -9,7 +9,7 @@ SURFACES ?= smooth_runway rough_runway
 SWEEP_BASE ?= configs/quickstart.yaml
 PYTEST_ARGS ?=
 
-.PHONY: test test-fast run bench lint clean verify sweep paper paper-status paper-quick paper-flat cleats characterize convergence transverse install
+.PHONY: test test-fast run bench lint docs clean verify sweep paper paper-status paper-quick paper-flat cleats characterize convergence transverse install
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -47,6 +47,10 @@ bench: $(STAMP)
 
 lint: $(STAMP)
 	$(BIN)/ruff check tirerr_cli tests
+
+## make docs: the documentation site from docs/ (mkdocs.yml) into site/, strictly: a broken link or a page missing from the nav fails
+docs: $(STAMP)
+	$(BIN)/mkdocs build --strict
 
 ## make sweep SPEEDS="30 60 90" SURFACES="smooth_runway rough_runway" (parallel with make -j)
 SWEEP_POINTS := $(foreach s,$(SPEEDS),$(foreach r,$(SURFACES),sweep-$(s)-$(r)))
