@@ -1,7 +1,7 @@
 # Paper-fidelity base (configs/paper/*.yaml extend this). The section is refined over the
 # quick-start (2 tread layers, 8 mm target size), 90 sectors put 3-4 elements in the footprint,
 # no mass scaling (added mass 0). min_layer_mm 1.2 keeps the 1.2 mm inner liner as its own
-# element layer with its own compound: the convergence study (README, issue 15) found that the
+# element layer with its own compound: the convergence study (docs/validation/convergence.md, issue 15) found that the
 # earlier min_layer_mm 2, which merged the liner into the rubber outside the carcass, gave a
 # tyre-only loss 6.3 % under the mesh with the liner and 8.3 % under the finest (2 sidewall
 # layers), outside the 5 % the study asks; with the liner it is 1.8 % under the finest. One

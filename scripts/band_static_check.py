@@ -1,5 +1,5 @@
 """The band test of characterize (tirerr_cli/sim/characterize.py, band_stiffness_tests) alone,
-with its load, ramp and hold changed: its linearity and time-scale checks (README, "The band's
+with its load, ramp and hold changed: its linearity and time-scale checks (docs/validation/characterization.md, "The band's
 stiffness measured directly"). Inflates the run's tyre and runs the band tests at its pressure
 and at 0 kPa; prints one JSON line per setting.
 
@@ -9,7 +9,7 @@ and at 0 kPa; prints one JSON line per setting.
 
 RUN_DIR holds materials.h5 and mesh.h5 (the band runs go in RUN_DIR/characterize/static).
 ``--modulus-factor F`` is the check of whether the band's structure and pressure shares add
-(README, "The band's stiffness measured directly"): every rubber's stress curves are written to
+(docs/validation/characterization.md, "The band's stiffness measured directly"): every rubber's stress curves are written to
 RUN_DIR/compounds_x<F>/ with their stresses times F (the relaxation curves, and so the Prony
 series, unchanged). fit-materials and build-mesh run into RUN_DIR first, whatever the factor
 (skipped when their inputs are unchanged). A diagnostic of

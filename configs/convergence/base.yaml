@@ -14,7 +14,7 @@
 #
 # The study ran on the paper mesh of before its change (min_layer_mm 2: the inner liner merged
 # into the rubber outside the carcass; the element time-step rule): pinned here, so that its
-# variants stay the rows of the README's table; min_layer_1p2 is today's paper mesh.
+# variants stay the rows of docs/validation/convergence.md's table; min_layer_1p2 is today's paper mesh.
 extends: ../paper_base.yaml
 name: convergence
 tyre: {mesh: {min_layer_mm: 2.0}}

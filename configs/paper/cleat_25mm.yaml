@@ -12,5 +12,5 @@ road:
   calc_revolutions: 1
   run_out_m: 0.0
 # the one-layer tread's bending from its material (issue 15's assumed-strain form): with it the
-# peak no longer depends on where the tread nodes fall (README, Limits to know)
+# peak no longer depends on where the tread nodes fall (docs/methods/simulate.md, Road contact)
 simulation: {hourglass_form: physical}

@@ -1,6 +1,6 @@
 # Mesh convergence of the tyre-only loss (issue 15), flat road, 30 km/h, physical hourglass:
 # the paper mesh (90 sectors, 2 tread layers, 1 sidewall layer), then one refinement at a
-# time, cheapest first (wall times on 2 cores in the README). A sidewall of 2 layers needs
+# time, cheapest first (wall times on 2 cores in docs/validation/convergence.md). A sidewall of 2 layers needs
 # min_layer_mm 1.2 (3.5 mm sidewall / 2, and the belt package split at 1.2 mm): that also
 # keeps the 1.2 mm inner liner as its own layer. stiffness_form: the paper mesh with the
 # Flanagan-Belytschko form (kappa 0.25) every result before issue 15 used. bulk_50, bulk_100:

@@ -9,7 +9,7 @@ grid:                          # seed first: the points run one complete seed af
   road.surface: [smooth_runway, rough_runway]
 # two points at once, the cores split between them: on the 2-core host two 1-thread points
 # stepped at 6.5-7.4 ms each (3.3-3.7 ms a step for the pair) against 3.9-4.4 ms for one point
-# on 2 threads (README, Speed); no answer depends on the thread count
+# on 2 threads (docs/performance/benchmarks.md); no answer depends on the thread count
 workers: 2
 # each finished point's answer is kept in studies/paper/ (committed), so the study goes on across
 # sessions and machines: a later `make paper` takes the points whose inputs are unchanged from there

@@ -1,5 +1,5 @@
 """scripts/band_static_check.py --modulus-factor: the rubbers' stress curves scaled and refitted
-(the diagnostic behind the README's "do the structure and pressure shares add" table)."""
+(the diagnostic behind the "do the structure and pressure shares add" table of docs/validation/characterization.md)."""
 
 from pathlib import Path
 

@@ -320,7 +320,7 @@ def test_mass_scaling_by_the_global_mode_reaches_the_target_with_less_mass():
     independent stable_dt, from a fresh start vector), and a later model takes the same scaling
     without computing it. (Here the cord modes spread over the patch, so the saving is 26 %; on
     the paper tyre, whose highest modes sit on a few crown nodes, 0.9 % against 78 % of its mass
-    for 6 us: README, Speed.)"""
+    for 6 us: docs/performance/tried.md.)"""
     def build():
         X, conn = box_mesh(4, 4, 2, 0.04, 0.04, 0.01)
         m = Model(X)

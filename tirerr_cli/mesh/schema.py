@@ -50,7 +50,7 @@ class ConstructionCfg(Strict):
     tread edge) and an SUV-type lower sidewall (apex to 0.35 and carcass turn-up to 0.5 of the
     section height: 49 / 70.5 mm). With the earlier crown radius 3 x W and apex / turn-up 35 / 45 mm the
     paper mesh gave 162 N/mm (18.8 mm); with these 188 N/mm (16.6 mm). Only the inflation
-    pressure moves it more (see the README's limits). A measured section (`section_file`)
+    pressure moves it more (see docs/howto/own-tyre.md). A measured section (`section_file`)
     replaces all of this.
     """
 

@@ -16,7 +16,7 @@ never overwrite it.
 The record names the code that computed the answer as its artefacts do (provenance.py: the
 package's source hash, the git commit, the host, from sim.h5 and results.h5), and the sweep
 says when its points come from more than one version of the code; it does not refuse them (a
-fix elsewhere would otherwise void every finished point), so the study's README states the
+fix elsewhere would otherwise void every finished point), so docs/studies/paper.md states the
 commits.
 """
 
