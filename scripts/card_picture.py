@@ -67,36 +67,35 @@ def caption(run_dir: Path) -> str:
         commit, host = str(f.attrs.get("git_commit", "?")), str(f.attrs.get("host", "?"))
     with read_artefact(run_dir / "sim.h5") as f:
         wall = float(f.attrs.get("wall_s", float("nan")))
-    return (f"the summary card of {run_dir.name}: commit {commit}, host {host}, "
-            f"simulate {wall / 60:.1f} min (scripts/card_picture.py)")
+    name = yaml.safe_load(read_config_yaml(run_dir / "results.h5")).get("name", run_dir.name)
+    return (f"the summary card of a run of {name} (tirerr run): commit {commit[:7]}, host {host}, "
+            f"simulate stage {wall / 60:.1f} min of wall; drawn by scripts/card_picture.py")
 
 
 def draw(tables: list[list[list[str]]], note: str, out: Path) -> None:
-    widths = ([34, 78], [58, 12, 10, 12])  # characters per column: the case, the checks
-    blocks = []
-    for table, w in zip(tables, widths):
-        rows = [[textwrap.fill(c, w[min(i, len(w) - 1)]) for i, c in enumerate(r)] for r in table]
-        blocks.append(rows)
-    n_lines = sum(max(c.count("\n") + 1 for c in r) for b in blocks for r in b)
-    fig = plt.figure(figsize=(11.5, 0.24 * n_lines + 1.2), dpi=110)
-    fig.text(0.01, 0.995, "Summary", va="top", fontsize=14, weight="bold")
-    y = 0.995 - 0.35 / fig.get_figheight()
+    widths = ([44, 128], [64, 14, 78, 16])  # characters per column: the case, the checks
+    line_in, pad_in, font = 0.16, 0.07, 8.5  # inches per text line and between rows; points
+    blocks = [[[textwrap.fill(c, w[min(i, len(w) - 1)]) for i, c in enumerate(r)] for r in table]
+              for table, w in zip(tables, widths)]
+    rows_in = sum(max(c.count("\n") + 1 for c in r) * line_in + pad_in for b in blocks for r in b)
+    height = rows_in + 0.45 + 0.25 * len(blocks) + 0.3
+    fig = plt.figure(figsize=(12.5, height), dpi=110)
+    inch = 1.0 / height
+    fig.text(0.01, 1 - 0.1 * inch, "Summary", va="top", fontsize=14, weight="bold")
+    y = 1 - 0.45 * inch
     for bi, rows in enumerate(blocks):
         w = widths[bi]
-        total = sum(w)
-        for r in rows:
-            h = max(c.count("\n") + 1 for c in r)
+        for ri, r in enumerate(rows):
             x = 0.01
             for i, c in enumerate(r):
-                bold = (bi == 0 and i == 0) or (bi == 1 and r is rows[0])
                 color = {"PASS": "#1a7f37", "outside": "#b42318"}.get(c, "black")
-                fig.text(x, y, c, va="top", fontsize=8.5, family="DejaVu Sans",
-                         weight="bold" if bold or color != "black" else "normal", color=color)
-                x += 0.98 * w[min(i, len(w) - 1)] / total
-            y -= (0.24 * h + 0.04) / fig.get_figheight()
-            fig.add_artist(plt.Line2D([0.01, 0.99], [y + 0.02 / fig.get_figheight()] * 2, lw=0.4, color="#bbb"))
-        y -= 0.2 / fig.get_figheight()
-    fig.text(0.01, 0.005, note, fontsize=7, color="#555")
+                bold = (bi == 0 and i == 0) or (bi == 1 and ri == 0) or color != "black"
+                fig.text(x, y, c, va="top", fontsize=font, weight="bold" if bold else "normal", color=color)
+                x += 0.98 * w[min(i, len(w) - 1)] / sum(w)
+            y -= (max(c.count("\n") + 1 for c in r) * line_in + pad_in) * inch
+            fig.add_artist(plt.Line2D([0.01, 0.99], [y + 0.5 * pad_in * inch] * 2, lw=0.4, color="#bbb"))
+        y -= 0.25 * inch
+    fig.text(0.01, 0.08 * inch, note, fontsize=7, color="#555")
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=110)
     plt.close(fig)
