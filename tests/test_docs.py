@@ -43,3 +43,15 @@ def test_mkdocs_builds_strictly(tmp_path):
                           cwd=ROOT, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert (tmp_path / "site" / "index.html").is_file()
+
+
+def test_artefacts_page_names_every_artefact_and_what_readers_need():
+    from tirerr_cli import artefacts
+
+    text = (ROOT / "docs" / "reference" / "artefacts.md").read_text()
+    missing = [f for f in artefacts.PRODUCERS if f"`{f}`" not in text]
+    for need in (n for needs in artefacts.REQUIRED.values() for n in needs):
+        name = need.lstrip("@").split("/")[-1]
+        if not any(form in text for form in (f"`{name}`", f"/{name}`", f"/{name}/")):
+            missing.append(need)
+    assert not missing, f"docs/reference/artefacts.md does not name: {missing}"
