@@ -10,6 +10,7 @@ The constants below were chosen once from the ranges cited beside them and were 
 toward any simulated rolling-resistance result.
 
 Usage:  python scripts/make_compounds.py [--seed 2016] [--out tirerr_cli/data/compounds]
+        python scripts/make_compounds.py --dma [--seed 2036]   (only the DMA sweeps, *_dma.csv)
 
 Uniaxial curves
   Yeoh constants (PHYSICS §1.1) of the long-term (quasi-static, relaxed) response, in MPa.
@@ -42,6 +43,24 @@ Relaxation curves
   Wang M.-J., Rubber Chem. Technol. 71 (1998) 520 (filler effects on tan δ).
   Sampling: 10 points per decade, 1e-4 s to 950 s. Noise: Gaussian, sd = 0.002 of the
   normalised stress (0.2 % of the initial force, a typical relaxation-rig resolution).
+
+DMA sweeps (*_dma.csv, `--dma`; issue 36, PHYSICS §1.5), also REPRESENTATIVE, NOT MEASURED
+  Each compound's Prony series above, taken as its master curve at T_ref = 60 °C (the running
+  temperature the g_i were chosen for), moved to other temperatures by a WLF law: the
+  "universal" constants C1g = 17.44, C2g = 51.6 K referred to the compound's glass transition
+  (J.D. Ferry, Viscoelastic Properties of Polymers, 3rd ed., Wiley 1980, ch. 11), rewritten at
+  60 °C: C2 = C2g + (60 - Tg), C1 = C1g C2g / C2. Glass transitions, typical of each family
+  (Rodgers & Waddell, above; Gent, above): tread (solution SBR/BR) -25 °C, sidewall (NR/BR)
+  -60 °C, apex (NR/SBR, highly filled) -50 °C, inner liner (bromobutyl) -65 °C.
+  Modulus: tension, E∞ = 6 C10 (small-strain Young's modulus of the long-term Yeoh constants,
+  E = 3μ, μ = 2 C10), E0 = E∞ / g∞. (Real filled rubber is stiffer in small-strain DMA than
+  in the quasi-static pull - the Payne effect - which is why tirerr keeps the hyperelastic
+  fit on the uniaxial test and takes only the normalised series from DMA.)
+  Sampling: 20-100 °C every 10 K (above the transitions, where the series above describes the
+  compound; none of these sweeps reaches the glass transition, so tan δ near 0 °C - the grip
+  indicator - is not represented), 0.1-100 Hz, 10 frequencies log-spaced (a DMA's usual
+  window; pyvisco's example data use the same). Noise: Gaussian, 0.5 % of E' and 1.5 % of E''
+  (a DMA's modulus repeatability ~1 %, its loss factor's a few %).
 """
 
 from __future__ import annotations
@@ -103,6 +122,53 @@ def tan_delta(f, g, tau):
     return np.sum(g * wt / (1 + wt**2), axis=1) / (1 - np.sum(g / (1 + wt**2), axis=1))
 
 
+DMA_TREF_C = 60.0
+DMA_TEMPERATURES_C = tuple(range(20, 101, 10))
+DMA_FREQUENCIES_HZ = tuple(float(f) for f in np.geomspace(0.1, 100.0, 10))
+WLF_UNIVERSAL = (17.44, 51.6)  # C1g, C2g [K] at T_g (Ferry 1980)
+TG_C = {"tread": -25.0, "sidewall": -60.0, "apex": -50.0, "inner_liner": -65.0}
+
+
+def wlf_at(tg_c: float, tref_c: float = DMA_TREF_C) -> tuple[float, float]:
+    """The universal WLF constants rewritten at tref_c: (C1, C2 [K])."""
+    c1g, c2g = WLF_UNIVERSAL
+    c2 = c2g + (tref_c - tg_c)
+    return c1g * c2g / c2, c2
+
+
+def dma_moduli(f_hz, e0, g, tau):
+    """E'(f), E''(f) of the generalized Maxwell model (PHYSICS §1.5), independent of tirerr."""
+    wt = 2 * np.pi * np.asarray(f_hz)[:, None] * np.asarray(tau)
+    g = np.asarray(g)
+    return e0 * (1 - np.sum(g / (1 + wt**2), axis=1)), e0 * np.sum(g * wt / (1 + wt**2), axis=1)
+
+
+def make_dma(out: Path, seed: int) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    for k, (name, (c, g, desc)) in enumerate(COMPOUNDS.items()):
+        rng = np.random.default_rng(seed + k)
+        c1, c2 = wlf_at(TG_C[name])
+        e_inf = 6.0 * c[0]
+        e0 = e_inf / (1.0 - sum(g))
+        f = np.asarray(DMA_FREQUENCIES_HZ)
+        lines = []
+        for t in DMA_TEMPERATURES_C:
+            la = -c1 * (t - DMA_TREF_C) / (c2 + t - DMA_TREF_C)
+            e1, e2 = dma_moduli(f * 10.0**la, e0, g, TAU_S)
+            e1 = e1 * (1 + 0.005 * rng.normal(size=f.size))
+            e2 = e2 * (1 + 0.015 * rng.normal(size=f.size))
+            lines += [f"{t:g},{fi:.6g},{a:.5g},{b:.5g}" for fi, a, b in zip(f, e1, e2)]
+        td = tan_delta([10.0, 100.0], g, TAU_S)
+        head = HEADER.format(what="DMA frequency sweeps in tension, 20-100 °C", name=name, desc=desc, seed=seed + k)
+        head += (f"# master curve at {DMA_TREF_C:g} °C: the Prony terms of {name}_relaxation.csv (g_i @ tau_i s): "
+                 + ", ".join(f"{gi}@{ti:g}" for gi, ti in zip(g, TAU_S)) + f"; E0 = {e0:.5g} MPa (E_inf = 6 C10 = {e_inf:.4g})\n")
+        head += (f"# WLF at {DMA_TREF_C:g} °C: C1 = {c1:.5g}, C2 = {c2:.5g} K (universal constants at Tg = {TG_C[name]:g} °C); "
+                 f"tan delta at 60 °C: {td[0]:.3f} (10 Hz), {td[1]:.3f} (100 Hz); noise 0.5 % on E', 1.5 % on E''\n")
+        (out / f"{name}_dma.csv").write_text(
+            head + "temperature_c,frequency_hz,storage_modulus_mpa,loss_modulus_mpa\n" + "\n".join(lines) + "\n")
+        print(f"{name}: DMA, WLF C1={c1:.4g} C2={c2:.4g} K at {DMA_TREF_C:g} °C, E0={e0:.4g} MPa")
+
+
 def make(out: Path, seed: int) -> None:
     out.mkdir(parents=True, exist_ok=True)
     for k, (name, (c, g, desc)) in enumerate(COMPOUNDS.items()):
@@ -130,10 +196,14 @@ def make(out: Path, seed: int) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[1])
-    ap.add_argument("--seed", type=int, default=2016)
+    ap.add_argument("--seed", type=int, default=None, help="default 2016 (the tests), 2036 with --dma")
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT)
+    ap.add_argument("--dma", action="store_true", help="write only the DMA sweeps (*_dma.csv)")
     a = ap.parse_args()
-    make(a.out, a.seed)
+    if a.dma:
+        make_dma(a.out, 2036 if a.seed is None else a.seed)
+    else:
+        make(a.out, 2016 if a.seed is None else a.seed)
 
 
 if __name__ == "__main__":

@@ -42,8 +42,8 @@ class Relaxation:
     header: str
 
 
-def _read_table(path: str | Path, headers: list[tuple[str, str]]) -> tuple[str, np.ndarray, list[int], str]:
-    """Return (first column name, data (n,2), source line numbers, comment text)."""
+def _read_table(path: str | Path, headers: list[tuple[str, ...]]) -> tuple[str, np.ndarray, list[int], str]:
+    """Return (first column name, data (n, columns), source line numbers, comment text)."""
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"{path}: data file not found")
@@ -54,7 +54,7 @@ def _read_table(path: str | Path, headers: list[tuple[str, str]]) -> tuple[str, 
     allowed = " or ".join(",".join(h) for h in headers)
     comments: list[str] = []
     header = None
-    rows: list[tuple[float, float]] = []
+    rows: list[list[float]] = []
     linenos: list[int] = []
     for no, raw in enumerate(text.splitlines(), start=1):
         line = raw.strip()
@@ -72,9 +72,9 @@ def _read_table(path: str | Path, headers: list[tuple[str, str]]) -> tuple[str, 
                 )
             header = names
             continue
-        if len(cells) != 2:
+        if len(cells) != len(header):
             raise ConfigError(
-                f"{path}:{no}: expected 2 comma-separated values ({','.join(header)}), got {len(cells)}"
+                f"{path}:{no}: expected {len(header)} comma-separated values ({','.join(header)}), got {len(cells)}"
             )
         vals = []
         for c, name in zip(cells, header):
@@ -85,11 +85,11 @@ def _read_table(path: str | Path, headers: list[tuple[str, str]]) -> tuple[str, 
             if not math.isfinite(v):
                 raise ConfigError(f"{path}:{no}: {name} is {c}; allowed: finite numbers")
             vals.append(v)
-        rows.append((vals[0], vals[1]))
+        rows.append(vals)
         linenos.append(no)
     if header is None:
         raise ConfigError(f"{path}: no header line; expected {allowed}")
-    return header[0], np.asarray(rows, dtype=float).reshape(-1, 2), linenos, "\n".join(comments)
+    return header[0], np.asarray(rows, dtype=float).reshape(-1, len(header)), linenos, "\n".join(comments)
 
 
 def read_curve(path: str | Path, mode: str, min_points: int = 3) -> Curve:

@@ -15,6 +15,29 @@ from .fit import FitResult, plot_fits
 from .hyperelastic import MODES, get_model
 from .prony import PronyFit
 from .rayleigh import damping_ratio
+from . import dma_report
+
+
+def temperature_text(a) -> str:
+    """A rubber's temperature as the report states it (attrs of /rubbers/<name>)."""
+    t = float(a.get("temperature_c", np.nan))
+    src = _s(a.get("temperature_source", ""))
+    return f"{t:g} °C" if np.isfinite(t) else f"not stated{f' ({src})' if src and not src.startswith('not') else ''}"
+
+
+def losses_at(f: h5py.File) -> str:
+    """One line: the temperature the run's rubber losses are at (issue 36: every report says it)."""
+    rubbers = f.get("rubbers", {})
+    t_run = float(f.attrs.get("temperature_c", np.nan))
+    per = {n: temperature_text(rubbers[n].attrs) for n in rubbers}
+    if np.isfinite(t_run):
+        return f"Losses at the running temperature {t_run:g} °C (materials.temperature_c; uniform, no thermal model)."
+    vals = sorted(set(per.values()))
+    if len(vals) == 1 and vals[0].startswith("not stated"):
+        return ("Losses at the temperature of each rubber's relaxation data, which the data do not state "
+                "(materials.temperature_c not given).")
+    return "Losses at each rubber's data temperature (materials.temperature_c not given): " + ", ".join(
+        f"{n} {v}" for n, v in per.items()) + "."
 
 
 def _s(v) -> str:
@@ -82,11 +105,12 @@ def section(cfg, run_dir: Path, fig_dir: Path) -> list[Section] | None:
             for i in range(pg.size):
                 rows2.append([name, i + 1, _pm(pg[i], pse[i]), _pm(pt[i], ptse[i])])
             rows2.append([name, "g∞", f"{a['g_inf']:.4f}", f"RMS {a['prony_rms']:.2g}, max {a['prony_max_error']:.2g}"])
-            rows_td.append([name] + [f"{a[f'tan_delta_{h}hz']:.3f}" for h in ("10", "20", "50", "100")])
+            rows_td.append([name, temperature_text(a)] + [f"{a[f'tan_delta_{h}hz']:.3f}" for h in ("10", "20", "50", "100")])
             pf = PronyFit(pg, pt, pse, ptse, float(a["prony_rms"]), float(a["prony_max_error"]),
                           float(a["prony_rms_all_terms"]), int(a["prony_candidates"]))
-            rl = g["data"]["relaxation"]
-            prony_fits[name] = (pf, Relaxation(rl["time_s"][()], rl["normalized_stress"][()], Path(_s(rl.attrs["file"])), ""))
+            rl = g["data"].get("relaxation")
+            prony_fits[name] = (pf, None if rl is None else Relaxation(
+                rl["time_s"][()], rl["normalized_stress"][()], Path(_s(rl.attrs["file"])), ""))
             # ---- comparison models (paper Fig. 2) ------------------------------------------
             curves = {
                 m: Curve(m, g["data"][m]["stretch"][()], g["data"][m]["nominal_stress_pa"][()] * 1e-6, Path(_s(g["data"][m].attrs["file"])), "")
@@ -122,8 +146,12 @@ def section(cfg, run_dir: Path, fig_dir: Path) -> list[Section] | None:
             nrow = -(-n // ncol)
             fig, axes = plt.subplots(nrow, ncol, figsize=(6.5 * ncol, 4.4 * nrow), squeeze=False)
             for ax, (name, (pf, rl)) in zip(axes.flat, prony_fits.items()):
-                pf.plot(ax, rl.time_s, rl.g)
-                ax.set_title(name)
+                if rl is None:  # a DMA rubber: its data are in the frequency domain (figures below)
+                    pf.plot(ax)
+                    ax.set_title(f"{name} (from DMA, {temperature_text(rubbers[name].attrs)})")
+                else:
+                    pf.plot(ax, rl.time_s, rl.g)
+                    ax.set_title(name)
                 ax.legend(fontsize=6, loc="upper right")
             for ax in list(axes.flat)[n:]:
                 ax.set_visible(False)
@@ -141,11 +169,15 @@ def section(cfg, run_dir: Path, fig_dir: Path) -> list[Section] | None:
             ax.legend(fontsize=8)
             figs_v.append((save_figure(fig, fig_dir / "materials_tan_delta.png"),
                            "Loss factor tan δ(f) = G''/G' implied by each Prony series (generalized Maxwell model)"))
-            body = "<p>Prony series g<sub>R</sub>(t) = 1 - Σ g<sub>i</sub>(1 - exp(-t/τ<sub>i</sub>)) (P 2; paper Table 2 analogue).</p>"
+            body = f"<p><b>{html.escape(losses_at(f))}</b></p>"
+            body += "<p>Prony series g<sub>R</sub>(t) = 1 - Σ g<sub>i</sub>(1 - exp(-t/τ<sub>i</sub>)) (P 2; paper Table 2 analogue).</p>"
             body += table(["rubber", "i", "g_i", "τ_i [s]"], rows2)
-            body += "<h3>Loss factor implied by the Prony series</h3>" + table(
-                ["rubber", "tan δ 10 Hz", "20 Hz", "50 Hz", "100 Hz"], rows_td)
+            body += "<h3>Loss factor implied by the Prony series, at each rubber's temperature</h3>" + table(
+                ["rubber", "temperature", "tan δ 10 Hz", "20 Hz", "50 Hz", "100 Hz"], rows_td)
             secs.append(Section("Materials: viscoelasticity (Prony series, P 2)", body, figs_v))
+            dsec = dma_report.section(rubbers, fig_dir)
+            if dsec is not None:
+                secs.append(dsec)
         # ---- cords and Rayleigh -----------------------------------------------------------
         rows_c = []
         for name in f.get("reinforcements", {}):

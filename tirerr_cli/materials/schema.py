@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 from typing import Literal
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import Field, field_validator, model_serializer, model_validator
 
 from ..schema_base import Strict
 
@@ -18,10 +18,42 @@ ALL_MODELS = ["yeoh", "neo_hooke", "mooney_rivlin", "ogden1", "ogden2", "ogden3"
 
 NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 
+# Keys added for DMA input and the running temperature (issue 36). A key at its default is left
+# out of the dumped config, so every config written before them keeps its resolved config and
+# its inputs hash (and with them every archived run's answer); stated, they are dumped as usual.
+NEW_RUBBER_DEFAULTS = {
+    "dma_csv": None, "dma_mode": "tension", "relaxation_temperature_c": None, "tref_c": None,
+    "shift_law": "auto", "shift_tolerance_decades": 0.1, "dma_fit_window_hz": (1.0e-3, 1.0e4),
+}
+NEW_MATERIALS_DEFAULTS = {"temperature_c": None}
+
+
+def _drop_defaults(d: dict, defaults: dict) -> dict:
+    def same(v, ref):
+        return (list(v) == list(ref)) if isinstance(ref, tuple) and isinstance(v, (list, tuple)) else v == ref
+
+    return {k: v for k, v in d.items() if not (k in defaults and same(v, defaults[k]))}
+
 
 class RubberCfg(Strict):
     uniaxial_csv: str
-    relaxation_csv: str
+    # The normalised relaxation comes from one of two tests (PHYSICS §1.2, §1.5): a stress
+    # relaxation (time_s,normalized_stress) or a DMA sweep at several temperatures
+    # (temperature_c,frequency_hz,storage_modulus_mpa,loss_modulus_mpa), exactly one of them.
+    relaxation_csv: str | None = None
+    dma_csv: str | None = None
+    dma_mode: Literal["tension", "shear"] = "tension"  # E', E'' (tension) or G', G'' (shear)
+    # The temperature the relaxation test was run at, when known (no shift law comes with it:
+    # such a rubber can only run at this temperature).
+    relaxation_temperature_c: float | None = Field(None, gt=-273.15, lt=500)
+    # DMA: the master curve's reference temperature (default: the measured one nearest the
+    # running temperature), the shift law (auto: WLF where it fits the measured shift factors
+    # within shift_tolerance_decades RMS, else a polynomial in T), and the reduced-frequency
+    # window at the running temperature over which the Prony series is fitted (null: all).
+    tref_c: float | None = Field(None, gt=-273.15, lt=500)
+    shift_law: Literal["auto", "wlf", "polynomial"] = "auto"
+    shift_tolerance_decades: float = Field(0.1, gt=0, le=10)
+    dma_fit_window_hz: tuple[float, float] | None = (1.0e-3, 1.0e4)
     # Further homogeneous tests: fitted with the uniaxial data (fit_modes) or, if left out of
     # fit_modes, shown as the models' predictions against them.
     equibiaxial_csv: str | None = None
@@ -44,8 +76,19 @@ class RubberCfg(Strict):
     prony_rel_tolerance: float = Field(0.05, ge=0, le=10)
     prony_abs_tolerance: float = Field(5e-4, ge=0, le=0.1)
 
+    @model_serializer(mode="wrap")
+    def _dump(self, handler):
+        return _drop_defaults(handler(self), NEW_RUBBER_DEFAULTS)
+
     @model_validator(mode="after")
     def _check(self) -> RubberCfg:
+        if (self.relaxation_csv is None) == (self.dma_csv is None):
+            which = "both" if self.relaxation_csv else "neither"
+            raise ValueError(f"give exactly one of relaxation_csv and dma_csv, got {which}")
+        if self.dma_fit_window_hz is not None:
+            lo, hi = self.dma_fit_window_hz
+            if not (0 < lo < hi):
+                raise ValueError(f"dma_fit_window_hz must be [lo, hi] with 0 < lo < hi, got [{lo}, {hi}]")
         if self.prony_terms != "auto" and not (0 <= self.prony_terms <= 12):
             raise ValueError(f"prony_terms must be 'auto' or an integer 0..12, got {self.prony_terms}")
         have = {"uniaxial": True, "equibiaxial": bool(self.equibiaxial_csv), "pure_shear": bool(self.pure_shear_csv)}
@@ -102,9 +145,16 @@ class RayleighCfg(Strict):
 
 
 class MaterialsCfg(Strict):
+    # The tyre's uniform running temperature (no thermal model): every rubber's Prony series is
+    # put at it (PHYSICS §1.5). Default: the temperature of each rubber's own data.
+    temperature_c: float | None = Field(None, gt=-273.15, lt=500)
     rubbers: dict[str, RubberCfg] = {}
     reinforcements: dict[str, CordCfg] = {}
     rayleigh: RayleighCfg = RayleighCfg(alpha_per_s=0.0, beta_s=0.0)
+
+    @model_serializer(mode="wrap")
+    def _dump(self, handler):
+        return _drop_defaults(handler(self), NEW_MATERIALS_DEFAULTS)
 
     @field_validator("rubbers", "reinforcements")
     @classmethod
