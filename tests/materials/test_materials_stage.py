@@ -183,6 +183,7 @@ def test_shipped_compounds_are_reproduced_by_the_script(tmp_path, load_script):
     """The files in tirerr_cli/data/compounds are exactly what the script writes (seeded)."""
     mc = load_script("make_compounds")
     mc.make(tmp_path, 2016)
+    mc.make_dma(tmp_path, 2036)  # the DMA sweeps (issue 36), the script's --dma default seed
     shipped = ROOT / "tirerr_cli" / "data" / "compounds"
     names = sorted(p.name for p in tmp_path.glob("*.csv"))
     assert names == sorted(p.name for p in shipped.glob("*.csv"))
