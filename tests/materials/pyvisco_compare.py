@@ -91,7 +91,6 @@ def pyvisco() -> dict:
 
     warnings.filterwarnings("ignore")
     t0 = time.perf_counter()
-    import numpy as np
     from pyvisco import load, master, opt, prony, shift
 
     out = {"import_s": time.perf_counter() - t0}
@@ -122,7 +121,7 @@ def pyvisco() -> dict:
         t3 = time.perf_counter()
         f, e1, e2 = df_master["f"].values, df_master["E_stor"].values, df_master["E_loss"].values
 
-        def sc(p):
+        def sc(p, f=f, e1=e1, e2=e2):
             a, tau, e0 = p["df_terms"]["alpha_i"].values, p["df_terms"]["tau_i"].values, p["E_0"]
             return scores(f, e1, e2, e0, e0 * (1 - a.sum()), a, tau)
 

@@ -23,7 +23,6 @@ def _figure(name: str, g, fig_dir: Path):
     a = g.attrs
     d = g["data/dma"]
     mod = _s(a["dma_modulus"])
-    t_row = d["temperature_c"][()]
     sweep = d["sweep"][()]
     fr = d["reduced_frequency_hz"][()]
     e1, e2 = d["storage_modulus_pa"][()] * 1e-6, d["loss_modulus_pa"][()] * 1e-6

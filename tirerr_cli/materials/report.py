@@ -10,12 +10,12 @@ import h5py
 import numpy as np
 
 from ..report.html import Section, save_figure, table
+from . import dma_report
 from .data import Curve, Relaxation
 from .fit import FitResult, plot_fits
 from .hyperelastic import MODES, get_model
 from .prony import PronyFit
 from .rayleigh import damping_ratio
-from . import dma_report
 
 
 def temperature_text(a) -> str:
