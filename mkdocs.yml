@@ -38,6 +38,7 @@ nav:
       - Your own tyre: howto/own-tyre.md
       - Roads and measured profiles: howto/roads.md
       - A measured road (OpenCRG): howto/opencrg.md
+      - Compounds, DMA and temperature: howto/compounds.md
       - Sweeps and ensembles: howto/sweeps.md
       - A Dask cluster: howto/dask.md
       - Resume after a stop: howto/resume.md
@@ -61,6 +62,7 @@ nav:
       - The paper study: studies/paper.md
       - The transverse study: studies/transverse.md
       - The cleat peak against the mesh: studies/cleats.md
+      - Roughness (CRR against IRI): studies/roughness.md
   - Reference:
       - Commands: reference/cli.md
       - Config keys: reference/config.md

@@ -204,36 +204,10 @@ def to_yaml(cfg: Config) -> str:
     return yaml.safe_dump(cfg.model_dump(mode="json"), sort_keys=False)
 
 
-# Keys added after studies were archived (studies/*/), each with the value that means "as
-# before": at that value the key is left out of the inputs hash, so a config that does not use
-# it keeps the hash, and so the archived answer, it had (tests/frame/test_hash_neutral.py holds
-# the paper study's archive to its configs). Set to anything else, it enters the hash as any
-# key does. `*` stands for any one name (a rubber, a component). (road.crg.nan_mode leaves the
-# dump itself for every road but a measured one: road/schema.py, RoadCfg's serializer.)
-HASH_NEUTRAL: dict[str, Any] = {
-    "vehicle.tyre_stiffness_n_per_m": None,
-}
-
-
-def _drop_neutral(node: Any, parts: list[str], neutral: Any) -> None:
-    if not isinstance(node, dict) or not parts:
-        return
-    head, rest = parts[0], parts[1:]
-    for k in (list(node) if head == "*" else [head]):
-        if k not in node:
-            continue
-        if rest:
-            _drop_neutral(node[k], rest, neutral)
-        elif node[k] == neutral:
-            del node[k]
-
-
 def section(cfg: Config, dotted: str) -> Any:
-    """A config section by dotted path, as plain JSON-able data (used for input hashing), less
-    the keys of HASH_NEUTRAL at their neutral value."""
+    """A config section by dotted path, as plain JSON-able data (used for input hashing; the
+    sections' serializers leave out new keys at their neutral value: schema_base.drop_new_defaults)."""
     node: Any = cfg.model_dump(mode="json")
-    for key, neutral in HASH_NEUTRAL.items():
-        _drop_neutral(node, key.split("."), neutral)
     for p in dotted.split("."):
         node = node[p]
     return node

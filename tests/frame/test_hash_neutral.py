@@ -1,13 +1,14 @@
 """Keys added to the config after a study was archived leave every existing config's inputs
-hash as it was (config.HASH_NEUTRAL): the committed paper study still names its configs'
-answers, so `make paper` on a fresh clone takes all of them from the archive."""
+hash as it was (schema_base.drop_new_defaults in each section's serializer): the committed paper
+study still names its configs' answers, so `make paper` on a fresh clone takes all of them from
+the archive."""
 
 import json
 from pathlib import Path
 
 import pytest
 
-from tirerr_cli.config import HASH_NEUTRAL, load_config, section
+from tirerr_cli.config import load_config, section
 from tirerr_cli.post import sweep, sweep_archive
 from tirerr_cli.stages import expected_inputs_hashes
 
@@ -28,15 +29,19 @@ def test_every_point_of_the_paper_study_has_its_record():
     assert not missing, f"{len(missing)} of 30 points no longer match their archived inputs: {missing[:3]}"
 
 
-@pytest.mark.parametrize("key", sorted(HASH_NEUTRAL))
-def test_a_neutral_key_enters_the_hash_once_set(key):
-    """At its neutral value a key is not in the hashed section; set, it is (the value comes from
-    the key's own range: a number for a number, a path for a file)."""
-    cfg = load_config(ROOT / "configs" / "quickstart.yaml")
+# a new key, a value of its own range, and the section it lives in
+NEW_KEYS = [("vehicle.tyre_stiffness_n_per_m", "195500", []), ("materials.temperature_c", "60", []),
+            ("road.crg.nan_mode", "keep_last",
+             ["road.profile=crg", "road.file=../tirerr_cli/data/roads/handmade_straight.crg"])]
+
+
+@pytest.mark.parametrize("key, value, where", NEW_KEYS)
+def test_a_new_key_enters_the_dump_once_set(key, value, where):
+    """At its neutral value in an existing config a new key is not in the dumped section; set
+    (on a config where it applies), it is. (road.crg.nan_mode is dumped on every measured road,
+    whose reading changed with it, so their hash did: road/schema.py.)"""
     top = key.split(".")[0]
+    cfg = load_config(ROOT / "configs" / "quickstart.yaml")
     assert key.split(".")[-1] not in json.dumps(section(cfg, top))
-    setting = {"vehicle.tyre_stiffness_n_per_m": "195500"}.get(key)
-    if setting is None:
-        pytest.skip(f"no example value for {key}")
-    cfg2 = load_config(ROOT / "configs" / "quickstart.yaml", [f"{key}={setting}"])
-    assert section(cfg2, top) != section(cfg, top)
+    cfg2 = load_config(ROOT / "configs" / "quickstart.yaml", where + [f"{key}={value}"])
+    assert key.split(".")[-1] in json.dumps(section(cfg2, top))

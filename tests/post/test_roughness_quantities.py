@@ -107,3 +107,26 @@ def test_sweep_report_draws_the_roughness_section(tmp_path):
     assert "NCHRP Report 720" in page and "Louhghalam" in page
     assert "left the road for more than 1%" in page
     assert "FE against a linear quarter car" in page
+
+
+@pytest.mark.slow
+def test_batch_means_over_the_revolutions(tiny_chain, tiny_results):
+    """Each revolution's CRRs, recomputed from the history, and their mean with its Student-t
+    interval (scipy's t directly); the revolutions' mean Fz-weighted back gives the window's."""
+    from scipy import stats
+
+    res, h, x, _ = tiny_results
+    bounds = res["revolution_bounds_m"]
+    pr, bm = res["per_revolution"], res["batch_means"]
+    assert len(pr["crr_signed"]) == len(bounds)
+    for i, (lo, hi) in enumerate(bounds):
+        sel = (x >= lo) & (x <= hi)
+        fz = h["contact_force_n"][sel].mean()
+        assert pr["crr_signed"][i] == pytest.approx(res["rr_signed_per_revolution_n"][i] / fz, rel=5e-3)
+        e = np.interp([lo, hi], x, h["energy"]["suspension_j"])
+        assert pr["crr_damper"][i] == pytest.approx((e[1] - e[0]) / (hi - lo) / fz, rel=5e-3)
+    v = np.array(pr["crr_tyre_loss"])
+    assert bm["crr_tyre_loss"]["mean"] == pytest.approx(v.mean(), rel=1e-12)
+    if v.size > 1:
+        half = stats.t.ppf(0.975, v.size - 1) * v.std(ddof=1) / np.sqrt(v.size)
+        assert bm["crr_tyre_loss"]["ci95_high"] - bm["crr_tyre_loss"]["mean"] == pytest.approx(half, rel=1e-9)

@@ -7,7 +7,7 @@ from typing import Literal
 
 from pydantic import Field, field_validator, model_serializer, model_validator
 
-from ..schema_base import Strict
+from ..schema_base import Strict, drop_new_defaults
 
 # The solver implements the Yeoh form of PHYSICS §1.1 (Neo-Hooke is Yeoh with C20 = C30 = 0),
 # so only these can be the model a run uses; the others are fitted for comparison (P Fig. 2).
@@ -26,13 +26,6 @@ NEW_RUBBER_DEFAULTS = {
     "shift_law": "auto", "shift_tolerance_decades": 0.1, "dma_fit_window_hz": (1.0e-3, 1.0e4),
 }
 NEW_MATERIALS_DEFAULTS = {"temperature_c": None}
-
-
-def _drop_defaults(d: dict, defaults: dict) -> dict:
-    def same(v, ref):
-        return (list(v) == list(ref)) if isinstance(ref, tuple) and isinstance(v, (list, tuple)) else v == ref
-
-    return {k: v for k, v in d.items() if not (k in defaults and same(v, defaults[k]))}
 
 
 class RubberCfg(Strict):
@@ -78,7 +71,7 @@ class RubberCfg(Strict):
 
     @model_serializer(mode="wrap")
     def _dump(self, handler):
-        return _drop_defaults(handler(self), NEW_RUBBER_DEFAULTS)
+        return drop_new_defaults(handler(self), NEW_RUBBER_DEFAULTS)
 
     @model_validator(mode="after")
     def _check(self) -> RubberCfg:
@@ -154,7 +147,7 @@ class MaterialsCfg(Strict):
 
     @model_serializer(mode="wrap")
     def _dump(self, handler):
-        return _drop_defaults(handler(self), NEW_MATERIALS_DEFAULTS)
+        return drop_new_defaults(handler(self), NEW_MATERIALS_DEFAULTS)
 
     @field_validator("rubbers", "reinforcements")
     @classmethod

@@ -124,6 +124,31 @@ def linear_damper(cfg, checks: dict, road: dict, lo: float, hi: float) -> dict:
             "damper_linear_tyre_stiffness_source": source}
 
 
+def per_revolution(hist: dict, bounds: list, signed_n: list) -> dict:
+    """Each calculation revolution's own CRRs (its work and losses per metre over its own mean
+    road force), and their batch means: the mean over the revolutions with its Student-t 95 %
+    interval, a one-road estimate of the spread that seeds give (PHYSICS §5.3; issue 34: a longer
+    window of more revolutions against more seeds)."""
+    from .ensemble import t_interval
+
+    x = hist["x_m"]
+    out: dict = {"crr_signed": [], "crr_tyre_loss": [], "crr_damper": []}
+    for (lo, hi), w in zip(bounds, signed_n):
+        L = hi - lo
+
+        def per_m(arr, lo=lo, hi=hi, L=L):
+            a0, a1 = np.interp([lo, hi], x, arr)
+            return float((a1 - a0) / L)
+
+        fz = metrics.window_mean(x, hist["contact_force_n"], lo, hi)
+        loss = loss_split(per_m, hist["energy"], hist.get("energy_by_component", {}))
+        out["crr_signed"].append(float(w) / fz)
+        out["crr_tyre_loss"].append(loss["tyre_total"] / fz)
+        out["crr_damper"].append(loss["suspension_damper"] / fz)
+    batch = {k: {kk: vv for kk, vv in t_interval(v).items()} for k, v in out.items()}
+    return {"per_revolution": out, "batch_means": batch}
+
+
 def compute(cfg, hist: dict, road: dict) -> dict:
     v = cfg.vehicle
     checks = hist.get("checks", {})
@@ -254,6 +279,8 @@ def compute(cfg, hist: dict, road: dict) -> dict:
     res["contact_loss_fraction"] = contact_loss_fraction(x, hist["contact_force_n"], lo, hi)
     lin = linear_damper(cfg, checks, road, lo, hi)
     res.update(lin)
+    if not partial:
+        res.update(per_revolution(hist, eff["revolution_bounds_m"], eff["rr_signed_per_revolution_n"]))
     e_lin = lin.get("damper_linear_per_m_j", nan)
     res["damper_linear_ratio"] = loss["suspension_damper"] / e_lin if e_lin > 0 else nan
     if cfg.road.profile == "cleat" and "unloaded_radius_m" in checks and "loaded_radius_m" in checks:

@@ -4,14 +4,18 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, model_serializer, model_validator
 
-from ..schema_base import Strict
+from ..schema_base import Strict, drop_new_defaults
 
 
 class SuspensionCfg(Strict):
     stiffness_n_per_m: float = Field(30000.0, gt=0, le=1e8)
     damping_ns_per_m: float = Field(1500.0, ge=0, le=1e7)
+
+
+# keys added after studies were archived, at the value that means "as before" (drop_new_defaults)
+NEW_VEHICLE_DEFAULTS = {"tyre_stiffness_n_per_m": None}
 
 
 class VehicleCfg(Strict):
@@ -42,6 +46,10 @@ class VehicleCfg(Strict):
     # it, for postprocess's linear quarter car (post/quarter_car.py; the FE model does not read
     # it); None: the run's own secant W / deflection, softer (13 % on the quick-start tyre)
     tyre_stiffness_n_per_m: float | None = Field(None, gt=0, le=1e9)
+
+    @model_serializer(mode="wrap")
+    def _dump(self, handler):
+        return drop_new_defaults(handler(self), NEW_VEHICLE_DEFAULTS)
 
     @model_validator(mode="after")
     def _load_is_possible(self) -> VehicleCfg:
