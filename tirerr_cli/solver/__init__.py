@@ -149,10 +149,12 @@ rectangle rule on the step's strain rate (small, bounded error).
 
 Performance notes: elements are sorted by material (``hex_order`` maps back to user
 order; outputs are in user order); hex chunks of 128, node chunks of 512, fixed, so any
-thread count gives identical bits.  The element kernels are compiled with FMA contraction
-and reassociation (``JIT_FAST``) and with LLVM's SLP vectoriser switched on (constitutive.py;
-numba's default is off), which packs each element's 3/6/9-wide tuple arithmetic into SIMD
-registers.  The numba cache is invalidated automatically when a
+thread count gives identical bits.  Every kernel is compiled with strict IEEE arithmetic
+(no fast-math flag: with FMA contraction or reassociation the copies numba links into each
+caller computed differently, so a run that compiled its kernels and one that loaded them from
+numba's cache differed; constitutive.py, docs/reference/reproducibility.md) and with LLVM's
+SLP vectoriser switched on (numba's default is off), which packs each element's 3/6/9-wide
+tuple arithmetic into SIMD registers.  The numba cache is invalidated automatically when a
 kernel module changes (``_numba_cache_guard``); first compile ~35-60 s, later loads ~2 s.
 
 Modules: hex8 (shape gradients, hourglass vectors, element kernel), constitutive (Yeoh,

@@ -22,11 +22,18 @@ if "NUMBA_SLP_VECTORIZE" not in os.environ:
     numba.config.SLP_VECTORIZE = 1
 
 JIT = {"cache": True, "fastmath": False, "nogil": True}
-# The element kernels (hexes, membranes and the constitutive functions inlined into them) may
-# contract a*b+c into FMAs and reorder sums: 20-25 % faster (make bench).  No 'nnan'/'ninf',
-# so the blow-up guard's NaN tests stay valid; the code is the same whatever the thread count
-# (fixed chunks), so results still do not depend on it.
-JIT_FAST = dict(JIT, fastmath={"contract", "arcp", "nsz", "afn", "reassoc"})
+# The element kernels' options (hexes, membranes, pressure and the constitutive functions
+# inlined into them): the same as JIT, strict IEEE arithmetic, no fast-math flag at all
+# (issue 38, docs/reference/reproducibility.md).  numba links a copy of every callee into each
+# caller's module and optimises it again there, and which copy a call reaches depends on what
+# the process compiled or loaded before it: with 'contract' or 'reassoc' the copies computed
+# differently, so a run that compiled its kernels and one that loaded them from numba's cache
+# parted from the first step (CRR 2.7e-3 apart on the quick-start, 1e-13 J in the first
+# energies).  Strict arithmetic gives every copy the same bits.  What the flags had bought
+# (20-25 % when they came in, before the SLP vectoriser was on) did not resolve on the box
+# bench against this host's noise (reproducibility.md).  A separate name, so the element
+# kernels keep one switch.
+JIT_FAST = dict(JIT)
 
 
 @njit(**JIT_FAST)
