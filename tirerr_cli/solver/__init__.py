@@ -168,10 +168,31 @@ verify (verification cases, ``run_cases``/``format_table``), bench (``run_bench`
 
 
 
+def _numba_cache_dirs(here):
+    """The folders numba keeps this package's cache in: ``__pycache__`` beside the sources
+    and, where NUMBA_CACHE_DIR moves the cache, the package's folder under it, named as numba
+    names it (``_CacheLocator.get_suitable_cache_subpath``: the folder's name and the SHA-1 of
+    its absolute path; tests/solver/test_numba_cache_guard.py holds the two equal)."""
+    import hashlib
+    import os
+    import pathlib
+
+    import numba
+    dirs = [here / "__pycache__"]
+    if numba.config.CACHE_DIR:
+        folder = os.path.abspath(here)
+        sub = f"{os.path.basename(folder)}_{hashlib.sha1(folder.encode()).hexdigest()}"
+        dirs.append(pathlib.Path(numba.config.CACHE_DIR) / sub)
+    return dirs
+
+
 def _numba_cache_guard():
     """numba's on-disk cache only checks the file of the cached function itself, so a
     kernel compiled into ``advance`` from another module would go stale silently (and may
-    crash).  Hash the kernel modules; if they changed, drop this package's cache files."""
+    crash).  Hash the kernel modules; if they changed, drop this package's cache files, in
+    every folder numba keeps them in (a NUMBA_CACHE_DIR too: left alone, its stale entries
+    ran the old code of the modules a change had not touched, and a process that loaded them
+    computed other bits than one that compiled; docs/reference/reproducibility.md)."""
     import hashlib
     import os
     import pathlib
@@ -186,17 +207,17 @@ def _numba_cache_guard():
     # the SLP vectoriser switch changes the generated code too (constitutive.py)
     h.update(os.environ.get("NUMBA_SLP_VECTORIZE", "default").encode())
     digest = h.hexdigest()
-    cache = here / "__pycache__"
-    stamp = cache / "tirerr_solver_sources.sha256"
-    try:
-        if stamp.exists() and stamp.read_text() == digest:
-            return
-        cache.mkdir(exist_ok=True)
-        for f in list(cache.glob("*.nbi")) + list(cache.glob("*.nbc")):
-            f.unlink(missing_ok=True)
-        stamp.write_text(digest)
-    except OSError:  # read-only install: numba falls back to its own rules
-        pass
+    for cache in _numba_cache_dirs(here):
+        stamp = cache / "tirerr_solver_sources.sha256"
+        try:
+            if stamp.exists() and stamp.read_text() == digest:
+                continue
+            cache.mkdir(parents=True, exist_ok=True)
+            for f in list(cache.glob("*.nbi")) + list(cache.glob("*.nbc")):
+                f.unlink(missing_ok=True)
+            stamp.write_text(digest)
+        except OSError:  # read-only install: numba falls back to its own rules
+            pass
 
 
 _numba_cache_guard()
