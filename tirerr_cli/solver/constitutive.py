@@ -29,10 +29,9 @@ JIT = {"cache": True, "fastmath": False, "nogil": True}
 # the process compiled or loaded before it: with 'contract' or 'reassoc' the copies computed
 # differently, so a run that compiled its kernels and one that loaded them from numba's cache
 # parted from the first step (CRR 2.7e-3 apart on the quick-start, 1e-13 J in the first
-# energies).  Strict arithmetic gives every copy the same bits.  What the flags had bought
-# (20-25 % when they came in, before the SLP vectoriser was on) did not resolve on the box
-# bench against this host's noise (reproducibility.md).  A separate name, so the element
-# kernels keep one switch.
+# energies).  Strict arithmetic gives every copy the same bits.  It costs the hex kernel
+# about 10 % and the step 8-9 % (box bench, 1 thread, eight interleaved rounds on the shared
+# 2-core host; reproducibility.md).  A separate name, so the element kernels keep one switch.
 JIT_FAST = dict(JIT)
 
 
