@@ -149,10 +149,12 @@ rectangle rule on the step's strain rate (small, bounded error).
 
 Performance notes: elements are sorted by material (``hex_order`` maps back to user
 order; outputs are in user order); hex chunks of 128, node chunks of 512, fixed, so any
-thread count gives identical bits.  The element kernels are compiled with FMA contraction
-and reassociation (``JIT_FAST``) and with LLVM's SLP vectoriser switched on (constitutive.py;
-numba's default is off), which packs each element's 3/6/9-wide tuple arithmetic into SIMD
-registers.  The numba cache is invalidated automatically when a
+thread count gives identical bits.  Every kernel is compiled with strict IEEE arithmetic
+(no fast-math flag: with FMA contraction or reassociation the copies numba links into each
+caller computed differently, so a run that compiled its kernels and one that loaded them from
+numba's cache differed; constitutive.py, docs/reference/reproducibility.md) and with LLVM's
+SLP vectoriser switched on (numba's default is off), which packs each element's 3/6/9-wide
+tuple arithmetic into SIMD registers.  The numba cache is invalidated automatically when a
 kernel module changes (``_numba_cache_guard``); first compile ~35-60 s, later loads ~2 s.
 
 Modules: hex8 (shape gradients, hourglass vectors, element kernel), constitutive (Yeoh,
@@ -166,10 +168,31 @@ verify (verification cases, ``run_cases``/``format_table``), bench (``run_bench`
 
 
 
+def _numba_cache_dirs(here):
+    """The folders numba keeps this package's cache in: ``__pycache__`` beside the sources
+    and, where NUMBA_CACHE_DIR moves the cache, the package's folder under it, named as numba
+    names it (``_CacheLocator.get_suitable_cache_subpath``: the folder's name and the SHA-1 of
+    its absolute path; tests/solver/test_numba_cache_guard.py holds the two equal)."""
+    import hashlib
+    import os
+    import pathlib
+
+    import numba
+    dirs = [here / "__pycache__"]
+    if numba.config.CACHE_DIR:
+        folder = os.path.abspath(here)
+        sub = f"{os.path.basename(folder)}_{hashlib.sha1(folder.encode()).hexdigest()}"
+        dirs.append(pathlib.Path(numba.config.CACHE_DIR) / sub)
+    return dirs
+
+
 def _numba_cache_guard():
     """numba's on-disk cache only checks the file of the cached function itself, so a
     kernel compiled into ``advance`` from another module would go stale silently (and may
-    crash).  Hash the kernel modules; if they changed, drop this package's cache files."""
+    crash).  Hash the kernel modules; if they changed, drop this package's cache files, in
+    every folder numba keeps them in (a NUMBA_CACHE_DIR too: left alone, its stale entries
+    ran the old code of the modules a change had not touched, and a process that loaded them
+    computed other bits than one that compiled; docs/reference/reproducibility.md)."""
     import hashlib
     import os
     import pathlib
@@ -184,17 +207,17 @@ def _numba_cache_guard():
     # the SLP vectoriser switch changes the generated code too (constitutive.py)
     h.update(os.environ.get("NUMBA_SLP_VECTORIZE", "default").encode())
     digest = h.hexdigest()
-    cache = here / "__pycache__"
-    stamp = cache / "tirerr_solver_sources.sha256"
-    try:
-        if stamp.exists() and stamp.read_text() == digest:
-            return
-        cache.mkdir(exist_ok=True)
-        for f in list(cache.glob("*.nbi")) + list(cache.glob("*.nbc")):
-            f.unlink(missing_ok=True)
-        stamp.write_text(digest)
-    except OSError:  # read-only install: numba falls back to its own rules
-        pass
+    for cache in _numba_cache_dirs(here):
+        stamp = cache / "tirerr_solver_sources.sha256"
+        try:
+            if stamp.exists() and stamp.read_text() == digest:
+                continue
+            cache.mkdir(parents=True, exist_ok=True)
+            for f in list(cache.glob("*.nbi")) + list(cache.glob("*.nbc")):
+                f.unlink(missing_ok=True)
+            stamp.write_text(digest)
+        except OSError:  # read-only install: numba falls back to its own rules
+            pass
 
 
 _numba_cache_guard()
