@@ -69,4 +69,5 @@ nav:
       - Shipped configs and data: reference/data.md
       - Artefacts: reference/artefacts.md
       - Errors and exit codes: reference/errors.md
+      - Reproducibility: reference/reproducibility.md
   - Development: development/index.md

@@ -4,8 +4,8 @@ element without the physical hourglass) and hourglass_forces (the physical hourg
 kernel of its own, itself held to its numpy reference in test_hourglass.py). Distorted
 elements, two chunks of two materials (one with the physical form, one with the stiffness
 form's kappa), Prony terms, velocities, over a history of steps: the same forces, histories
-and energy partials to rounding (1e-12 of each array's largest entry; the kernels are compiled
-with contraction and reassociation, so not bit for bit)."""
+and energy partials to rounding (1e-12 of each array's largest entry: the two kernels add the
+hourglass forces and energies in different orders, so not bit for bit)."""
 
 import numpy as np
 
@@ -93,13 +93,13 @@ def test_fused_kernel_is_the_two_kernels_it_replaces():
         scale = np.abs(sb).max()
         assert scale > 0
         assert np.abs(sa - sb).max() <= 1e-12 * scale, (n, np.abs(sa - sb).max() / scale)
-        # the energy partials to 1e-12 of the largest: both kernels are compiled with
-        # reassociation (JIT_FAST), so a sum that cancels far below the energies (the Prony work
-        # of this small history, 1e-21 J beside 5e-9 J stored) keeps only its leading digits
+        # the energy partials to 1e-12 of the largest: the two kernels sum in different orders,
+        # so a sum that cancels far below the energies (the Prony work of this small history,
+        # 1e-21 J beside 5e-9 J stored) keeps only its leading digits
         for pa_, pb_ in ((hpa, hpb), (gpa, gpb)):
             np.testing.assert_allclose(pa_, pb_, rtol=0, atol=1e-12 * np.abs(pb_).max())
         np.testing.assert_array_equal(ja, jb)
-        for k in a:   # (to rounding: the two compiled loops contract and reassociate differently)
+        for k in a:   # (to rounding: the two loops add in different orders)
             np.testing.assert_allclose(a[k], b[k], rtol=0, atol=1e-12 * np.abs(b[k]).max())
     # the physical hourglass was at work: its energy and branch loss are not zero, and the
     # stiffness-form material's chunk reports none
