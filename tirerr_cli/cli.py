@@ -63,7 +63,9 @@ def _guard(fn):
         raise typer.Exit(130)
 
 
-def _stage_command(stage_name: str):
+def _stage_command(stage_name: str, before: tuple[str, ...] = (), doc: str | None = None):
+    """The command of one stage; ``before``: upstream stages it runs first when their inputs
+    changed (skipped otherwise)."""
     stage = BY_NAME[stage_name]
 
     def command(
@@ -76,18 +78,26 @@ def _stage_command(stage_name: str):
         def body():
             cfg, run_dir = _load(config, set_, out, verbose)
             t0 = time.perf_counter()
+            for name in before:
+                execute(BY_NAME[name], cfg, run_dir, skip_unchanged=True)
             execute(stage, cfg, run_dir, force=force, skip_unchanged=False)
             log.info("%s done in %.1f s", stage.name, time.perf_counter() - t0)
 
         _guard(body)
 
-    command.__doc__ = f"Run the {stage_name} stage: CONFIG -> RUN/{stage.artefact}."
+    command.__doc__ = doc or f"Run the {stage_name} stage: CONFIG -> RUN/{stage.artefact}."
     return command
 
 
 for _s in STAGES:
-    if _s.name != "simulate":
+    if _s.name not in ("simulate", "steady"):
         app.command(_s.name)(_stage_command(_s.name))
+app.command("steady")(_stage_command(
+    "steady", ("fit-materials", "build-mesh"),
+    "Flat-road rolling loss from the loaded static state (strain-cycle method, PHYSICS §5.6): "
+    "CONFIG -> RUN/steady.h5 + RUN/steady.json at every speed of steady.speeds_kmh (fit-materials and "
+    "build-mesh first when their inputs changed); with steady.label the ISO 28580 conditions and the "
+    "EU label class."))
 
 
 @app.command("simulate")

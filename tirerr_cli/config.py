@@ -19,6 +19,7 @@ from .mesh.schema import TyreCfg
 from .road.schema import RoadCfg
 from .schema_base import Strict, is_path_key
 from .sim.schema import CharacterizationCfg, ContactCfg, SimulationCfg, VehicleCfg
+from .steady.schema import SteadyCfg
 
 MIN_SAMPLES_PER_REV = 64
 
@@ -39,6 +40,8 @@ class Config(Strict):
     # `tirerr run` runs the characterize stage when true (the paper configs)
     characterize: bool = False
     characterization: CharacterizationCfg = CharacterizationCfg()
+    # `tirerr steady`: the strain-cycle method's speeds and the label conditions (steady/)
+    steady: SteadyCfg = SteadyCfg()
 
     @model_validator(mode="after")
     def _fixed_axle_starts_flat(self) -> Config:
@@ -184,7 +187,33 @@ def _format_validation(exc: ValidationError) -> str:
     return f"config error: {lines[0]}{more}"
 
 
+def with_label_conditions(data: dict) -> dict:
+    """`steady.label` set: its ISO 28580 conditions (steady/label.py) replace the wheel load, the
+    inflation pressure and the speeds before validation, so every stage reads the same config
+    (the resolved config in each artefact shows them). An invalid label is left to validation."""
+    lab = (data.get("steady") or {}).get("label") if isinstance(data.get("steady"), dict) else None
+    if not isinstance(lab, dict):
+        return data
+    from .steady.label import overrides
+
+    try:
+        over = overrides(lab)
+    except (ValueError, TypeError, KeyError):
+        return data
+    out = copy.deepcopy(data)
+    for key, val in over.items():
+        node = out
+        *parents, leaf = key.split(".")
+        for p in parents:
+            if not isinstance(node.get(p), dict):
+                node[p] = {}
+            node = node[p]
+        node[leaf] = val
+    return out
+
+
 def validate(data: dict) -> Config:
+    data = with_label_conditions(data)
     try:
         return Config.model_validate(data)
     except ValidationError as exc:

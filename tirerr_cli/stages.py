@@ -66,13 +66,29 @@ STAGES: tuple[Stage, ...] = (
     ),
     Stage("postprocess", "results.h5", ("vehicle",), ("sim.h5", "road.h5", "mesh.h5"), ".post.stage",
           ("results.json",)),
+    # the strain-cycle method (PHYSICS §5.6) on the statically loaded tyre of a flat road: what
+    # the static steps read (as characterize) and its own section; not part of `tirerr run`
+    Stage(
+        "steady",
+        "steady.h5",
+        ("tyre.inflation_kpa", "vehicle", "contact", "simulation", "road.spacing_mm",
+         "road.flat_length_m", "road.flat_time_s", "road.transition_length_m",
+         "road.transition_revolutions", "road.calc_revolutions", "road.run_out_m", "steady"),
+        ("materials.h5", "mesh.h5"),
+        ".steady.stage",
+        ("steady.json", "steady_report.html", "steady_loss_density.png"),
+    ),
 )
 BY_NAME = {s.name: s for s in STAGES}
 
 
 def pipeline(cfg: Config) -> list[Stage]:
-    """The stages `tirerr run` chains: characterize only when the config asks for it."""
-    return [s for s in STAGES if s.name != "characterize" or cfg.characterize]
+    """The stages `tirerr run` chains: characterize only when the config asks for it; steady is
+    its own command (`tirerr steady`)."""
+    return [s for s in STAGES if s.name not in ON_DEMAND and (s.name != "characterize" or cfg.characterize)]
+
+
+ON_DEMAND = ("steady",)
 
 
 @dataclass

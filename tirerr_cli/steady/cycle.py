@@ -1,0 +1,219 @@
+"""The strain-cycle method (PHYSICS §5.6; Shida et al. 1999, Ebbott et al. 1999): on a flat
+road the free-rolling tyre is steady in the axle frame, so the material of one element ring
+(one section element revolved) meets, once per revolution, the strains the loaded static tyre
+shows around that ring. Expanded in harmonics k of the rotation rate Omega, a linear
+viscoelastic ring of volume V loses per revolution
+
+    W = V sum_k pi k sum_i g_i w_ik / (1 + w_ik^2) |S^_k|^2 / (2 mu0),   w_ik = k Omega tau_i,
+
+with S^_k the harmonics of the purely elastic deviatoric PK2 stress S0_dev that drives the
+Prony branches. The recursion of PHYSICS §1.2 is linear in S0_dev, so a harmonic S^ gives
+branch stresses H^_i = g_i (i w tau_i / (1 + i w tau_i)) S^ and the dashpots dissipate
+H_i : H_i / (2 g_i mu0 tau_i) per unit time (the solver's own booking): per cycle
+pi g_i w tau_i / (1 + w^2 tau_i^2) |S^|^2 / (2 mu0). For small strain S0_dev = 2 mu0 dev E and
+this is §5.6's V sum_k pi k 2 G''(k Omega) eps^_k : eps^_k*, with G''(w) = mu0 sum_i g_i w
+tau_i / (1 + w^2 tau_i^2) (PHYSICS §1.5); for a strain that is one harmonic it is §5.4's
+pi G'' gamma0^2 per cycle in simple shear. The elastic stress of the loaded state carries the
+Yeoh stiffening and the tread's void fraction as the solver's does; the small-strain form
+(2 mu0 |dev E^_k|^2) is returned beside it.
+
+The physical hourglass form (solver/hourglass.py) stores the bending of one element layer in
+12 energy coordinates z (stored energy 1/2 |z|^2, relaxing with the material's Prony series),
+so the ring's hourglass loss is sum_k pi k sum_i g_i w/(1+w^2) |z^_k|^2; the explicit runs book
+it with the Prony loss of the component, and so does this. Rayleigh beta damping
+(S_d = beta (lambda0 tr Edot I + 2 mu0 Edot)) loses pi beta k^2 Omega (lambda0 |tr E^_k|^2 +
+2 mu0 E^_k : E^_k*) per revolution per unit volume.
+
+Everything here is numpy on the arrays of a built solver Model; a small numba loop gives the
+hourglass coordinates with the solver's own functions.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..solver.hexcore import M_BETA, M_C10, M_C20, M_C30, M_K0, M_LAM0, M_MU0, _walsh7
+from ..solver.hourglass import _mode_amplitudes, energy_scales, to_energy_coords
+
+
+# ---------------------------------------------------------------------------- harmonics
+def harmonics(values: np.ndarray, theta_rad: np.ndarray, weights_rad: np.ndarray | None = None) -> np.ndarray:
+    """Complex amplitudes c_k, k = 1..K (K = n // 2), of samples f(theta_j) (axis 0) with
+    f(theta) = mean + sum_k Re(c_k e^{i k theta}): c_k = (1/pi) sum_j w_j f_j e^{-i k theta_j}
+    with w_j the angle each sample stands for (2 pi / n on equal sectors, which is the DFT);
+    at k = n/2 of an even n the DFT's factor is 1/n, not 2/n (the Nyquist cosine)."""
+    f = np.asarray(values, dtype=float)
+    th = np.asarray(theta_rad, dtype=float)
+    n = th.size
+    if f.shape[0] != n:
+        raise ValueError(f"{f.shape[0]} samples for {n} angles")
+    w = np.full(n, 2.0 * np.pi / n) if weights_rad is None else np.asarray(weights_rad, float)
+    K = n // 2
+    k = np.arange(1, K + 1)
+    basis = np.exp(-1j * np.outer(k, th)) * w[None, :] / np.pi       # (K, n)
+    c = np.tensordot(basis, f, axes=(1, 0))                           # (K, ...)
+    if n % 2 == 0:
+        c[-1] *= 0.5
+    return c
+
+
+def loss_factor(g: np.ndarray, tau: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """sum_i g_i w tau_i / (1 + (w tau_i)^2) for each circular frequency w: G''(w) / mu0."""
+    wt = np.multiply.outer(np.asarray(omega, float), np.asarray(tau, float))
+    return np.sum(np.asarray(g, float) * wt / (1.0 + wt * wt), axis=-1)
+
+
+def ddot_conj(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Re(A : B*) over the last two axes (3x3 tensors)."""
+    return np.real(np.einsum("...ij,...ij->...", a, np.conj(b)))
+
+
+# ---------------------------------------------------------------------------- element measures
+def sector_rotation(theta_rad: np.ndarray) -> np.ndarray:
+    """R(theta) (n, 3, 3): turns sector 0 onto the sector at theta about the axle y, as the mesh
+    revolves a section point (r, y): (r sin theta, y, -r cos theta) (mesh/revolve.py)."""
+    c, s = np.cos(theta_rad), np.sin(theta_rad)
+    R = np.zeros((len(c), 3, 3))
+    R[:, 0, 0] = c
+    R[:, 0, 2] = -s
+    R[:, 1, 1] = 1.0
+    R[:, 2, 0] = s
+    R[:, 2, 2] = c
+    return R
+
+
+def green_and_stress(F: np.ndarray, matp: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Green strain E and the elastic deviatoric PK2 stress S0_dev of the compressible Yeoh law
+    (solver/constitutive.yeoh_pk2_full), per element (E, 3, 3); matp: the elements' rows."""
+    C = np.einsum("eki,ekj->eij", F, F)
+    J = np.linalg.det(F)
+    Ci = np.linalg.inv(C)
+    I1 = np.einsum("eii->e", C)
+    jm = J ** (-2.0 / 3.0)
+    d = jm * I1 - 3.0
+    Up = matp[:, M_C10] + 2.0 * matp[:, M_C20] * d + 3.0 * matp[:, M_C30] * d * d
+    Sdev = (2.0 * Up * jm)[:, None, None] * (np.eye(3) - (I1 / 3.0)[:, None, None] * Ci)
+    return 0.5 * (C - np.eye(3)), Sdev
+
+
+@njit(cache=True)
+def hourglass_coords(x, conn, hB, Lf, mu, K, out):
+    """The physical hourglass form's energy coordinates z (12 per element, stored energy
+    1/2 |z|^2 with the instantaneous moduli) of positions x, by the kernel's own arithmetic
+    (hourglass.phys_element: corotated frame, mode amplitudes, to_energy_coords); mu, K per
+    element. Divided by sqrt(V0) into out: coordinates per unit reference volume."""
+    d = np.empty(12)
+    z = np.empty(12)
+    for e in range(conn.shape[0]):
+        n = conn[e]
+        gx = _walsh7(x[n[0], 0], x[n[1], 0], x[n[2], 0], x[n[3], 0], x[n[4], 0], x[n[5], 0], x[n[6], 0], x[n[7], 0])
+        gy = _walsh7(x[n[0], 1], x[n[1], 1], x[n[2], 1], x[n[3], 1], x[n[4], 1], x[n[5], 1], x[n[6], 1], x[n[7], 1])
+        gz = _walsh7(x[n[0], 2], x[n[1], 2], x[n[2], 2], x[n[3], 2], x[n[4], 2], x[n[5], 2], x[n[6], 2], x[n[7], 2])
+        e1x, e1y, e1z = gx[0], gy[0], gz[0]
+        r = 1.0 / math.sqrt(e1x * e1x + e1y * e1y + e1z * e1z)
+        e1x *= r
+        e1y *= r
+        e1z *= r
+        t = gx[1] * e1x + gy[1] * e1y + gz[1] * e1z
+        e2x = gx[1] - t * e1x
+        e2y = gy[1] - t * e1y
+        e2z = gz[1] - t * e1z
+        r = 1.0 / math.sqrt(e2x * e2x + e2y * e2y + e2z * e2z)
+        e2x *= r
+        e2y *= r
+        e2z *= r
+        fr = (e1x, e1y, e1z, e2x, e2y, e2z, e1y * e2z - e1z * e2y, e1z * e2x - e1x * e2z,
+              e1x * e2y - e1y * e2x)
+        for al in range(4):
+            a0, a1, a2 = _mode_amplitudes(gx, gy, gz, hB, e, al, fr)
+            d[3 * al] = a0
+            d[3 * al + 1] = a1
+            d[3 * al + 2] = a2
+        m, k = mu[e], K[e]
+        E = 9.0 * k * m / (3.0 * k + m)
+        nu = (3.0 * k - 2.0 * m) / (2.0 * (3.0 * k + m))
+        ps1, snu, tw1, s41 = energy_scales(1.0, E, nu, E / (1.0 - nu * nu), m)
+        sv = Lf[e, 3]
+        to_energy_coords(d, 1.0 / Lf[e, 0], 1.0 / Lf[e, 1], 1.0 / Lf[e, 2], nu, ps1 * sv, snu,
+                         tw1 * sv, s41 * sv, z)
+        for j in range(12):
+            out[e, j] = z[j] / sv
+
+
+# ---------------------------------------------------------------------------- the ring losses
+def ring_losses(model, x: np.ndarray, n_sectors: int, theta_planes_rad: np.ndarray | None,
+                omega_rad_s: np.ndarray) -> dict:
+    """Loss per revolution of every element ring at each rotation rate, from the positions x
+    of the loaded tyre on a built Model of the revolved mesh (user hex e = k n_q + q: sector
+    k, section element q). Returns (S speeds, n_q rings; K harmonics):
+    prony_hex_j, prony_hourglass_j, rayleigh_j (S, n_q) [J/rev]; prony_small_strain_j (S, n_q)
+    (the linear §5.6 form 2 mu0 dev E^:dev E^*, for comparison); by_harmonic_j (S, K)
+    (prony, all rings); ring_volume_m3 (n_q,); ring_material (n_q,)."""
+    model.build()
+    inv = model.hex_inverse
+    conn = model._hconn
+    n_hex = conn.shape[0]
+    if n_hex % n_sectors:
+        raise ValueError(f"{n_hex} hexes are not {n_sectors} sectors of one section")
+    n_q = n_hex // n_sectors
+    mat_u = model._hmat[inv]                       # user order
+    matp_u = model._matp[mat_u]
+    ref = model._href
+    F = np.einsum("eai,eaj->eij", x[conn], ref["dN"])[inv]
+    V0 = ref["V0"][inv]
+    E, Sdev = green_and_stress(F, matp_u)
+    # each ring's material and angles: sector k spans theta_k..theta_k+1 (mesh/revolve.py)
+    th = (np.arange(n_sectors) * 2.0 * np.pi / n_sectors if theta_planes_rad is None
+          else np.asarray(theta_planes_rad, float))
+    h = np.mod(np.roll(th, -1) - th, 2.0 * np.pi)
+    h[h == 0.0] = 2.0 * np.pi
+    mid = th + 0.5 * h
+    R = sector_rotation(mid)
+    # tensors of sector k turned back into sector 0's frame: the cycle of one material point
+    rot = lambda T: np.einsum("kji,kqjl,klm->kqim", R, T.reshape(n_sectors, n_q, 3, 3), R)  # noqa: E731
+    Eh = harmonics(rot(E), mid, h)                 # (K, n_q, 3, 3)
+    Sh = harmonics(rot(Sdev), mid, h)
+    K_h = Eh.shape[0]
+    k = np.arange(1, K_h + 1)
+    vol = V0.reshape(n_sectors, n_q).sum(axis=0)
+    ring_mat = mat_u.reshape(n_sectors, n_q)[0]
+    if np.any(mat_u.reshape(n_sectors, n_q) != ring_mat[None, :]):
+        raise ValueError("the element rings are not of one material each: not a revolved mesh")
+    mp = model._matp[ring_mat]
+    pg, ptau = model._pg[ring_mat], model._ptau[ring_mat]
+    trE = np.einsum("kqii->kq", Eh)
+    devE = Eh - (trE / 3.0)[..., None, None] * np.eye(3)
+    # the branches' dashpot loss |H^|^2 / (2 g mu0 tau) per unit time, as the solver books it
+    work_sd = ddot_conj(Sh, Sh) / (2.0 * mp[None, :, M_MU0])      # (K, n_q)
+    work_lin = 2.0 * mp[None, :, M_MU0] * ddot_conj(devE, devE)
+    damp = mp[None, :, M_LAM0] * np.abs(trE) ** 2 + 2.0 * mp[None, :, M_MU0] * ddot_conj(Eh, Eh)
+    # hourglass coordinates per unit volume, for the materials with the physical form
+    hg_on = model._hg_on[ring_mat].astype(bool)
+    zh = np.zeros((K_h, n_q, 12), complex)
+    if hg_on.any():
+        z = np.zeros((n_hex, 12))
+        hourglass_coords(np.ascontiguousarray(x), conn, ref["hB"], model._hgL,
+                         model._matp[model._hmat, M_MU0], model._matp[model._hmat, M_K0], z)
+        z = z[inv].reshape(n_sectors, n_q, 12)
+        z[:, ~hg_on] = 0.0
+        zh = harmonics(z, mid, h)
+    work_hg = np.sum(np.abs(zh) ** 2, axis=-1)     # (K, n_q)
+    S = len(omega_rad_s)
+    out = {key: np.zeros((S, n_q)) for key in ("prony_hex_j", "prony_hourglass_j", "rayleigh_j",
+                                                 "prony_small_strain_j")}
+    out["by_harmonic_j"] = np.zeros((S, K_h))
+    for s, Om in enumerate(np.asarray(omega_rad_s, float)):
+        lf = np.stack([loss_factor(pg[q], ptau[q], k * Om) for q in range(n_q)], axis=1)   # (K, n_q)
+        fac = np.pi * k[:, None] * lf * vol[None, :]
+        out["prony_hex_j"][s] = np.sum(fac * work_sd, axis=0)
+        out["prony_small_strain_j"][s] = np.sum(fac * work_lin, axis=0)
+        out["prony_hourglass_j"][s] = np.sum(fac * work_hg, axis=0)
+        out["rayleigh_j"][s] = np.sum(np.pi * mp[None, :, M_BETA] * (k ** 2)[:, None] * Om * damp
+                                      * vol[None, :], axis=0)
+        out["by_harmonic_j"][s] = np.sum(fac * (work_sd + work_hg), axis=1)
+    out["ring_volume_m3"] = vol
+    out["ring_material"] = ring_mat
+    return out

@@ -1,0 +1,103 @@
+"""The rolling-resistance label of a passenger (C1) tyre: its ISO 28580 test conditions from
+the load index, and the class of Regulation (EU) 2020/740 its coefficient falls in.
+
+ISO 28580:2018 (= UN ECE R117 Annex 6) measures the rolling-resistance coefficient Cr on a
+drum of 2.0 m diameter (§4.1, 1.7 m allowed with a correction) at 80 km/h, with the tyre at
+80 % of the maximum load of its load index and inflated to 210 kPa (standard load) or 250 kPa
+(extra load / reinforced) cold, the ambient at 25 °C (§7). Cr is reported in N/kN (= kg/t).
+
+The load index table is ISO 4000-1 / ETRTO (load index -> maximum load in kg).
+
+Classes, Regulation (EU) 2020/740 Annex I Part A Table 1 (C1 tyres, RRC in kg/t), in force
+since 1 May 2021 (five classes A-E; the former F and G are no longer allowed):
+    A: RRC <= 6.5;  B: 6.6 <= RRC <= 7.7;  C: 7.8 <= RRC <= 9.4;  D: 9.5 <= RRC <= 10.5;
+    E: RRC >= 10.6.
+The regulation states the limits to one decimal, so a computed Cr is rounded to 0.1 before it
+is classed (as a declared value is). Its predecessor, Regulation (EC) No 1222/2009 Annex I
+Part A, had A <= 6.5, B 6.6-7.7, C 7.8-9.0, (D empty), E 9.1-10.5, F 10.6-12.0, G >= 12.1
+(https://legislation.gov.uk/eur/2009/1222/annex/I/part/1/2020-01-31).
+"""
+
+from __future__ import annotations
+
+import math
+
+# ISO 4000-1 load index -> maximum load per tyre [kg]
+LOAD_INDEX_KG = {
+    60: 250, 61: 257, 62: 265, 63: 272, 64: 280, 65: 290, 66: 300, 67: 307, 68: 315, 69: 325,
+    70: 335, 71: 345, 72: 355, 73: 365, 74: 375, 75: 387, 76: 400, 77: 412, 78: 425, 79: 437,
+    80: 450, 81: 462, 82: 475, 83: 487, 84: 500, 85: 515, 86: 530, 87: 545, 88: 560, 89: 580,
+    90: 600, 91: 615, 92: 630, 93: 650, 94: 670, 95: 690, 96: 710, 97: 730, 98: 750, 99: 775,
+    100: 800, 101: 825, 102: 850, 103: 875, 104: 900, 105: 925, 106: 950, 107: 975, 108: 1000,
+    109: 1030, 110: 1060, 111: 1090, 112: 1120, 113: 1150, 114: 1180, 115: 1215, 116: 1250,
+    117: 1285, 118: 1320, 119: 1360, 120: 1400, 121: 1450, 122: 1500, 123: 1550, 124: 1600,
+    125: 1650, 126: 1700,
+}
+G_STANDARD = 9.81             # ISO 28580 converts the load in kg with g = 9.81 m/s2
+LOAD_FRACTION = 0.80          # ISO 28580 §7.2: 80 % of the load index's maximum load (C1)
+PRESSURE_KPA = {"standard": 210.0, "extra_load": 250.0}   # §7.3, C1
+SPEED_KMH = 80.0              # §7.4, C1
+DRUM_DIAMETER_M = 2.0         # §4.1
+AMBIENT_C = 25.0              # §7.1
+REGULATION = "Regulation (EU) 2020/740, Annex I Part A, Table 1 (C1 tyres)"
+# (class, upper limit in kg/t inclusive after rounding to 0.1); the last class is open
+CLASSES_C1 = (("A", 6.5), ("B", 7.7), ("C", 9.4), ("D", 10.5), ("E", math.inf))
+
+
+def conditions(load_index: int, load_version: str = "standard") -> dict:
+    """ISO 28580's test conditions of a C1 tyre with this load index."""
+    if load_index not in LOAD_INDEX_KG:
+        raise ValueError(f"load index {load_index} is outside the table ({min(LOAD_INDEX_KG)}-{max(LOAD_INDEX_KG)})")
+    if load_version not in PRESSURE_KPA:
+        raise ValueError(f"load_version {load_version!r}: allowed {', '.join(PRESSURE_KPA)}")
+    kg = LOAD_INDEX_KG[load_index]
+    return {"load_index": load_index, "load_version": load_version, "max_load_kg": float(kg),
+            "wheel_load_n": LOAD_FRACTION * kg * G_STANDARD, "inflation_kpa": PRESSURE_KPA[load_version],
+            "speed_kmh": SPEED_KMH, "drum_diameter_m": DRUM_DIAMETER_M, "ambient_c": AMBIENT_C}
+
+
+def overrides(label: dict) -> dict:
+    """The config keys the label conditions set (dotted path -> value)."""
+    c = conditions(int(label["load_index"]), str(label.get("load_version", "standard")))
+    return {"vehicle.wheel_load_n": c["wheel_load_n"], "tyre.inflation_kpa": c["inflation_kpa"],
+            "vehicle.speed_kmh": c["speed_kmh"], "steady.speeds_kmh": [c["speed_kmh"]]}
+
+
+def clark_drum_factor(tyre_radius_m: float, drum_radius_m: float) -> float:
+    """Drum CRR / flat-road CRR = sqrt(1 + r/R) (Clark; PHYSICS §5.6)."""
+    if not drum_radius_m > tyre_radius_m:
+        raise ValueError(f"a drum of radius {drum_radius_m:g} m is not larger than the tyre ({tyre_radius_m:g} m)")
+    return math.sqrt(1.0 + tyre_radius_m / drum_radius_m)
+
+
+def fuel_class(crr_n_per_kn: float) -> str:
+    """The 2020/740 class (C1) of a coefficient in N/kN, rounded to one decimal as declared."""
+    v = round(float(crr_n_per_kn), 1)
+    for name, hi in CLASSES_C1:
+        if v <= hi:
+            return name
+    return CLASSES_C1[-1][0]
+
+
+def class_limits_text() -> str:
+    return "A <= 6.5, B 6.6-7.7, C 7.8-9.4, D 9.5-10.5, E >= 10.6 N/kN"
+
+
+def label_result(cfg, res: dict) -> dict:
+    """steady.json's `label`: the ISO 28580 conditions the run used, the flat-road CRR at 80 km/h
+    from the strain-cycle method, the drum value by Clark's correction for the 2.0 m drum, in
+    N/kN, and its 2020/740 class."""
+    lab = cfg.steady.label
+    c = conditions(lab.load_index, lab.load_version)
+    speeds = [float(v) for v in res["speeds_kmh"]]
+    s = speeds.index(SPEED_KMH) if SPEED_KMH in speeds else None
+    if s is None:
+        raise ValueError(f"steady.speeds_kmh {speeds} lacks the label's {SPEED_KMH:g} km/h")
+    flat = float(res["crr_tyre_loss"][s])
+    r = float(res["rolling_radius_m"])
+    factor = clark_drum_factor(r, 0.5 * c["drum_diameter_m"])
+    drum_n_per_kn = 1000.0 * flat * factor
+    return {**c, "tyre_class": lab.tyre_class, "crr_flat": flat, "clark_factor": factor,
+            "crr_drum_n_per_kn": drum_n_per_kn, "fuel_efficiency_class": fuel_class(drum_n_per_kn),
+            "class_limits": class_limits_text(), "regulation": REGULATION,
+            "temperature_note": "the compounds carry no running temperature: the Prony series as fitted"}
