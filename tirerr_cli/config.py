@@ -56,6 +56,22 @@ class Config(Strict):
         return self
 
     @model_validator(mode="after")
+    def _drum_outgrows_the_tyre(self) -> Config:
+        from .road.sections import outer_diameter_m
+
+        if self.vehicle.rig != "drum":
+            return self
+        try:
+            d = outer_diameter_m(self.tyre.size)
+        except ValueError:
+            return self  # tyre.size reports its own error
+        if self.vehicle.drum_diameter_m <= d:
+            raise ValueError(
+                f"vehicle.drum_diameter_m = {self.vehicle.drum_diameter_m:g} m is not larger than the tyre "
+                f"({self.tyre.size}: {d:.3f} m); allowed: > {d:.3f} m (ISO 28580: 2.0 m)")
+        return self
+
+    @model_validator(mode="after")
     def _history_resolves_a_revolution(self) -> Config:
         # the per-revolution statistics, the stationarity check and the Fx spectrum read the
         # history samples; fewer than MIN_SAMPLES_PER_REV per revolution would end postprocess

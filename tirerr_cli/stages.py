@@ -191,6 +191,10 @@ def execute(stage: Stage, cfg: Config, run_dir: Path, force: bool = False, skip_
     """Run one stage; returns False when skipped because its inputs are unchanged.
     reuse_from: folders where the same stage may have run already: an artefact there with this
     run's inputs hash, whole, is copied in (with its sidecars) instead of computed again."""
+    if cfg.vehicle.rig == "drum" and stage.name in ("simulate", "characterize"):
+        raise ConfigError(f"vehicle.rig: drum: {stage.name} has no drum rig (the explicit drum run is not "
+                          "implemented); `tirerr steady` reads the drum-loaded state, or use rig: "
+                          "quarter_car | fixed_axle")
     check_upstream(stage, run_dir)
     try:
         run_dir.mkdir(parents=True, exist_ok=True)

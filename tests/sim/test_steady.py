@@ -219,3 +219,27 @@ def test_tiny_tyre_steady_state(tmp_path, monkeypatch):
         assert total / (2 * np.pi * js["rolling_radius_m"] * js["fz_n"]) == pytest.approx(js["crr_tyre_loss"][k], rel=1e-12)
         assert set(js["loss_per_m_j"][k]["prony"]) == set(sr.mesh.component_names)
     assert (run / "steady_report.html").is_file() and (run / "steady_loss_density.png").is_file()
+
+
+def test_drum_rig_inputs():
+    """The drum is the road profile z = sqrt(R^2 - x^2) - R (crest at the datum); a drum not
+    larger than the tyre and an explicit run on the drum rig are refused with one line."""
+    from types import SimpleNamespace
+
+    from typer.testing import CliRunner
+
+    from tirerr_cli.cli import app
+    from tirerr_cli.config import ConfigError, load_config
+    from tirerr_cli.steady.stage import drum_profile
+
+    p = drum_profile(SimpleNamespace(attrs={"total_length_m": 3.0}), 0.37, 1.0, 5e-3)
+    assert p.z_m[np.argmin(np.abs(p.x_m))] == 0.0 and p.attrs["total_length_m"] == 3.0
+    i = np.argmin(np.abs(p.x_m - 0.1))
+    assert p.z_m[i] == pytest.approx(math.sqrt(1.0 - p.x_m[i] ** 2) - 1.0, abs=1e-15)
+    assert p.x_m.min() < -0.74 and p.x_m.max() > 0.74
+    tiny = ROOT / "configs" / "tiny.yaml"
+    with pytest.raises(ConfigError, match="vehicle.drum_diameter_m"):
+        load_config(tiny, ["vehicle.rig=drum", "vehicle.drum_diameter_m=0.7"])
+    assert load_config(tiny, ["vehicle.rig=drum"]).vehicle.drum_diameter_m == 2.0
+    r = CliRunner().invoke(app, ["simulate", str(tiny), "--set", "vehicle.rig=drum", "--out", "/nonexistent/x"])
+    assert r.exit_code == 2 and "drum" in r.output

@@ -30,8 +30,12 @@ class VehicleCfg(Strict):
     # quarter_car: the rim rides under the chassis on the suspension (P Fig. 10);
     # fixed_axle: the axle is held at the height of the static loaded state and moves at v,
     # spin free, as the paper's cleat tests ran ("the height of the tire is fixed", P Figs 4-6);
-    # spindle_fz_n and spindle_fx_n are then the axle's reactions
-    rig: Literal["quarter_car", "fixed_axle"] = "quarter_car"
+    # spindle_fz_n and spindle_fx_n are then the axle's reactions;
+    # drum: the tyre loaded against a rigid drum of drum_diameter_m (ISO 28580: 2.0 m), read by
+    # `tirerr steady` from the drum-loaded static state (the explicit drum run is not implemented:
+    # simulate refuses it, stages.py)
+    rig: Literal["quarter_car", "fixed_axle", "drum"] = "quarter_car"
+    drum_diameter_m: float = Field(2.0, gt=0, le=20)
     wheel_load_n: float = Field(3000.0, gt=0, le=1e6)
     chassis_mass_kg: Literal["auto"] | float = "auto"
     gravity_m_s2: float = Field(9.8, gt=0, le=100)

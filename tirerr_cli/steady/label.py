@@ -93,11 +93,19 @@ def label_result(cfg, res: dict) -> dict:
     s = speeds.index(SPEED_KMH) if SPEED_KMH in speeds else None
     if s is None:
         raise ValueError(f"steady.speeds_kmh {speeds} lacks the label's {SPEED_KMH:g} km/h")
-    flat = float(res["crr_tyre_loss"][s])
     r = float(res["rolling_radius_m"])
     factor = clark_drum_factor(r, 0.5 * c["drum_diameter_m"])
-    drum_n_per_kn = 1000.0 * flat * factor
-    return {**c, "tyre_class": lab.tyre_class, "crr_flat": flat, "clark_factor": factor,
+    crr = float(res["crr_tyre_loss"][s])
+    on_drum = cfg.vehicle.rig == "drum"
+    if on_drum and abs(cfg.vehicle.drum_diameter_m - c["drum_diameter_m"]) > 1e-9:
+        raise ValueError(f"vehicle.drum_diameter_m = {cfg.vehicle.drum_diameter_m:g} m: ISO 28580's drum is "
+                         f"{c['drum_diameter_m']:g} m")
+    # on the drum rig the loaded state is the test's own; on a flat road Clark's factor gives the drum's
+    flat = crr / factor if on_drum else crr
+    drum_n_per_kn = 1000.0 * (crr if on_drum else crr * factor)
+    return {**c, "tyre_class": lab.tyre_class, "rig": cfg.vehicle.rig, "crr_flat": flat,
+            "crr_flat_from": "Clark from the drum" if on_drum else "strain-cycle method, flat road",
+            "clark_factor": factor,
             "crr_drum_n_per_kn": drum_n_per_kn, "fuel_efficiency_class": fuel_class(drum_n_per_kn),
             "class_limits": class_limits_text(), "regulation": REGULATION,
             "temperature_note": "the compounds carry no running temperature: the Prony series as fitted"}
