@@ -22,7 +22,7 @@ class LabelCfg(Strict):
 
 class SteadyCfg(Strict):
     # the speeds at which the loaded state's strain cycle is evaluated (one static state serves all)
-    speeds_kmh: list[float] = Field(default_factory=lambda: [30.0, 60.0, 90.0], min_length=1, max_length=50)
+    speeds_kmh: list[float] = Field([30.0, 60.0, 90.0], min_length=1, max_length=50)
     label: LabelCfg | None = None
 
     @field_validator("speeds_kmh")
