@@ -9,7 +9,7 @@ SURFACES ?= smooth_runway rough_runway
 SWEEP_BASE ?= configs/quickstart.yaml
 PYTEST_ARGS ?=
 
-.PHONY: test test-fast run bench lint docs clean verify sweep paper paper-status paper-quick paper-flat cleats characterize convergence transverse install roughness roughness-status
+.PHONY: test test-fast run bench lint docs clean verify sweep paper paper-status paper-quick paper-flat cleats characterize convergence transverse install roughness roughness-status steady
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -78,6 +78,10 @@ roughness: $(STAMP)
 roughness-status: $(STAMP)
 	$(BIN)/python -m tirerr_cli.post.sweep_archive studies/roughness
 	$(BIN)/python -m tirerr_cli.post.sweep_archive studies/roughness --ensemble
+
+## make steady: the strain-cycle method on the paper mesh (one loaded static state, then every speed in seconds; docs/methods/steady-state.md)
+steady: $(STAMP)
+	$(BIN)/tirerr steady configs/steady_paper.yaml
 
 ## make characterize: the paper tyre's mass, inertia, stiffness, modes and flat-road loss beside PHYSICS §6
 characterize: $(STAMP)

@@ -48,6 +48,7 @@ nav:
       - gen-road: methods/road.md
       - simulate: methods/simulate.md
       - postprocess: methods/postprocess.md
+      - The strain-cycle method (steady state): methods/steady-state.md
   - Validation:
       - Verification cases: validation/verify.md
       - Mesh convergence: validation/convergence.md

@@ -15,7 +15,7 @@ class SuspensionCfg(Strict):
 
 
 # keys added after studies were archived, at the value that means "as before" (drop_new_defaults)
-NEW_VEHICLE_DEFAULTS = {"tyre_stiffness_n_per_m": None}
+NEW_VEHICLE_DEFAULTS = {"tyre_stiffness_n_per_m": None, "drum_diameter_m": 2.0}
 
 
 class VehicleCfg(Strict):

@@ -254,14 +254,10 @@ def phys_material(mu, K, sumg, prony_g_m, prony_tau_m, dt_prev, pk):
 
 
 @njit(inline="always", **JIT_FAST)
-def phys_element(gx, gy, gz, e, hB, Lf, zold, Hh, nact, pa, pb, pk, fel, nu, ps1, snu, tw1, s41,
-                 update_history):
-    """One element's physical hourglass from its butterfly sums gx, gy, gz (_walsh7 of the
-    nodal coordinates): (long-term energy, branch work increment, branch dissipation
-    increment, then the generalised forces Q_alpha / 8 as Qx0, Qy0, Qz0, ..., Qz3), the
-    history advanced when update_history. Both kernels run it: hourglass_forces on its own,
-    hex8.hex_hg_forces inside the element loop that already holds gx, gy, gz."""
-    # corotated frame: Gram-Schmidt of the Jacobian columns (dx/dxi = G[:, 0] / 8)
+def corotated_frame(gx, gy, gz):
+    """The element's corotated frame (e1, e2, e3 as nine numbers): Gram-Schmidt of the Jacobian
+    columns (dx/dxi = G[:, 0] / 8) from its butterfly sums; phys_element's and the strain-cycle
+    method's (steady/cycle.py) one definition."""
     e1x, e1y, e1z = gx[0], gy[0], gz[0]
     r = 1.0 / math.sqrt(e1x * e1x + e1y * e1y + e1z * e1z)
     e1x *= r
@@ -275,9 +271,19 @@ def phys_element(gx, gy, gz, e, hB, Lf, zold, Hh, nact, pa, pb, pk, fel, nu, ps1
     e2x *= r
     e2y *= r
     e2z *= r
-    e3x = e1y * e2z - e1z * e2y
-    e3y = e1z * e2x - e1x * e2z
-    e3z = e1x * e2y - e1y * e2x
+    return (e1x, e1y, e1z, e2x, e2y, e2z, e1y * e2z - e1z * e2y, e1z * e2x - e1x * e2z,
+            e1x * e2y - e1y * e2x)
+
+
+@njit(inline="always", **JIT_FAST)
+def phys_element(gx, gy, gz, e, hB, Lf, zold, Hh, nact, pa, pb, pk, fel, nu, ps1, snu, tw1, s41,
+                 update_history):
+    """One element's physical hourglass from its butterfly sums gx, gy, gz (_walsh7 of the
+    nodal coordinates): (long-term energy, branch work increment, branch dissipation
+    increment, then the generalised forces Q_alpha / 8 as Qx0, Qy0, Qz0, ..., Qz3), the
+    history advanced when update_history. Both kernels run it: hourglass_forces on its own,
+    hex8.hex_hg_forces inside the element loop that already holds gx, gy, gz."""
+    e1x, e1y, e1z, e2x, e2y, e2z, e3x, e3y, e3z = corotated_frame(gx, gy, gz)
     fr = (e1x, e1y, e1z, e2x, e2y, e2z, e3x, e3y, e3z)
     d0, d1, d2 = _mode_amplitudes(gx, gy, gz, hB, e, 0, fr)
     d3, d4, d5 = _mode_amplitudes(gx, gy, gz, hB, e, 1, fr)

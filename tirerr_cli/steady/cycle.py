@@ -30,13 +30,11 @@ hourglass coordinates with the solver's own functions.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 
 from ..solver.hexcore import M_BETA, M_C10, M_C20, M_C30, M_K0, M_LAM0, M_MU0, _walsh7
-from ..solver.hourglass import _mode_amplitudes, energy_scales, to_energy_coords
+from ..solver.hourglass import _mode_amplitudes, corotated_frame, energy_scales, to_energy_coords
 
 
 # ---------------------------------------------------------------------------- harmonics
@@ -112,21 +110,7 @@ def hourglass_coords(x, conn, hB, Lf, mu, K, out):
         gx = _walsh7(x[n[0], 0], x[n[1], 0], x[n[2], 0], x[n[3], 0], x[n[4], 0], x[n[5], 0], x[n[6], 0], x[n[7], 0])
         gy = _walsh7(x[n[0], 1], x[n[1], 1], x[n[2], 1], x[n[3], 1], x[n[4], 1], x[n[5], 1], x[n[6], 1], x[n[7], 1])
         gz = _walsh7(x[n[0], 2], x[n[1], 2], x[n[2], 2], x[n[3], 2], x[n[4], 2], x[n[5], 2], x[n[6], 2], x[n[7], 2])
-        e1x, e1y, e1z = gx[0], gy[0], gz[0]
-        r = 1.0 / math.sqrt(e1x * e1x + e1y * e1y + e1z * e1z)
-        e1x *= r
-        e1y *= r
-        e1z *= r
-        t = gx[1] * e1x + gy[1] * e1y + gz[1] * e1z
-        e2x = gx[1] - t * e1x
-        e2y = gy[1] - t * e1y
-        e2z = gz[1] - t * e1z
-        r = 1.0 / math.sqrt(e2x * e2x + e2y * e2y + e2z * e2z)
-        e2x *= r
-        e2y *= r
-        e2z *= r
-        fr = (e1x, e1y, e1z, e2x, e2y, e2z, e1y * e2z - e1z * e2y, e1z * e2x - e1x * e2z,
-              e1x * e2y - e1y * e2x)
+        fr = corotated_frame(gx, gy, gz)
         for al in range(4):
             a0, a1, a2 = _mode_amplitudes(gx, gy, gz, hB, e, al, fr)
             d[3 * al] = a0

@@ -193,7 +193,7 @@ def run(ctx) -> None:
         from .label import label_result
 
         js["label"] = label_result(cfg, res)
-    for s, k in enumerate(js["crr_tyre_loss"]):
+    for k in js["crr_tyre_loss"]:
         log.info("steady %s km/h: CRR %.5f (%s)", k, js["crr_tyre_loss"][k],
                  ", ".join(f"{n} {v:.2f} J" for n, v in js["loss_per_revolution_j"][k].items()))
     log.info("steady: static state %.1f s (%s), strain cycle %.2f s", walls["static"], js["static_state"],
