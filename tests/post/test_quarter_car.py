@@ -25,7 +25,7 @@ def test_sine_road_meets_the_closed_form(wavelength_m, speed_m_s):
 
 def test_frequency_response_limits():
     """Independent checks of the closed form: a stiff tyre (k_t -> inf) is the single-mass
-    car on the road, |H|² = ω² r² / ((1 - r²)² + (2ζr)²) with r = ω/ω_n, ζ = c/(2 sqrt(k m))."""
+    car on the road, |H|² = ω² r⁴ / ((1 - r²)² + (2ζr)²) with r = ω/ω_n, ζ = c/(2 sqrt(k m))."""
     v, lam, A = 10.0, 3.0, 0.01
     stiff = dict(CAR, k_t=1e12)
     w = 2 * np.pi * v / lam

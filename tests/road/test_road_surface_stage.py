@@ -9,6 +9,7 @@ from typer.testing import CliRunner
 
 from tirerr_cli.cli import app
 from tirerr_cli.road.grid import RoadGrid, read_crg, write_grid_csv
+from tirerr_cli.road.placement import fade_in
 
 
 @pytest.fixture
@@ -62,11 +63,19 @@ def test_a_crg_file_and_the_same_grid_as_csv_give_the_same_road(tmp_path, pycrg)
     assert _gen(tmp_path, _cfg(tmp_path, {"profile": "file", "file": str(csv)}, "b.yaml"), "b").exit_code == 0
     a, aa = _read(tmp_path / "a" / "road.h5")
     b, ba = _read(tmp_path / "b" / "road.h5")
-    for k in a:
+    # the same grid; the CRG file's heights less their mean under the tyre (OpenCRG's reference
+    # line carries an offset), the CSV's as they are (heights above the flat datum, as a profile
+    # CSV's): the two roads differ by that datum, faded in as the roughness is
+    for k in ("profile/x_m", "surface/x_m", "surface/y_m"):
         assert np.array_equal(a[k], b[k]), k
+    with h5py.File(tmp_path / "a" / "road.h5") as f:
+        w = fade_in(a["surface/x_m"] - f.attrs["flat_length_m"], f.attrs["fade_in_length_m"])
+    d_surface = b["surface/z_m"] - a["surface/z_m"]
+    d0 = float(np.median(d_surface[w == 1.0]))
+    assert abs(d0) > 1e-5
+    np.testing.assert_allclose(d_surface, np.broadcast_to(d0 * w[:, None], d_surface.shape), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(b["profile/z_m"] - a["profile/z_m"], d0 * w, rtol=0, atol=1e-12)
     assert aa.keys() == ba.keys()
-    for k in aa:
-        assert np.array_equal(np.asarray(aa[k]), np.asarray(ba[k])), k
     # the strip under the tyre (±0.55 W = ±129 mm, one column beyond): y = -0.14 .. 0.14 m
     y = a["surface/y_m"]
     assert y[0] == pytest.approx(-0.14) and y[-1] == pytest.approx(0.14)
@@ -81,6 +90,7 @@ def test_a_crg_file_and_the_same_grid_as_csv_give_the_same_road(tmp_path, pycrg)
     strip_cols = np.abs(v) <= 0.14 + 1e-9
     datum = np.mean(g.z_m[np.ix_(used_rows, strip_cols)])
     assert abs(datum) > 1e-5  # a datum the check below can see
+    assert d0 == pytest.approx(datum, abs=1e-12)
     x = a["surface/x_m"]
     assert np.all(a["surface/z_m"][x < flat] == 0.0)
     after = np.flatnonzero(x > flat + fade + 0.05)[:20]

@@ -131,7 +131,8 @@ def trend_rows(rows: list[dict], keys: list[str]) -> list[dict]:
 
 def flat_mean(rows: list[dict], metric: str) -> float:
     """The metric's mean over the smooth-runway points (the flat-road end), NaN without one."""
-    v = [float(r[metric]) for r in rows if r.get(SURFACE_KEY) == FLAT_SURFACE and r.get(metric) is not None]
+    v = [float(r[metric]) for r in rows if r.get(SURFACE_KEY) == FLAT_SURFACE and r.get(metric) is not None
+         and math.isfinite(float(r[metric]))]
     return float(np.mean(v)) if v else math.nan
 
 

@@ -48,7 +48,9 @@ def relative_velocity(x_m: np.ndarray, z_m: np.ndarray, speed_m_s: float, m_s: f
     x_m = np.asarray(x_m, float)
     z_m = np.asarray(z_m, float) - float(z_m[0])   # the static state on the start's height
     x_end = float(x_m[-1] if x_end_m is None else min(x_end_m, x_m[-1]))
-    dx = min(float(np.min(np.diff(x_m))), speed_m_s / MIN_RATE_HZ)
+    # the road's typical spacing, not its shortest segment (a cleat's 1 um drafts would ask for
+    # millions of samples): the grid resolves every wavelength the road is sampled at
+    dx = min(float(np.median(np.diff(x_m))), speed_m_s / MIN_RATE_HZ)
     n = int(np.ceil((x_end - x_m[0]) / dx)) + 1
     xs = np.linspace(x_m[0], x_end, n)
     # the polyline's own vertices are on the grid only where the grid is finer than the road;

@@ -102,11 +102,15 @@ def linear_damper(cfg, checks: dict, road: dict, lo: float, hi: float) -> dict:
     """The linear quarter car's damper dissipation per metre on this run's road over the window
     (post/quarter_car.py, PHYSICS §5.5): the run's sprung and unsprung masses, its suspension,
     the tyre as a point spring of `vehicle.tyre_stiffness_n_per_m` (the tangent characterize
-    measures) or, unset, the run's secant W / deflection. Empty for a rig without a suspension
-    or a road without a profile."""
+    measures) or, unset, the run's secant W / deflection. Empty for a rig without a suspension,
+    a cleat or a road without a profile. The unsprung mass is the physical one: with mass
+    scaling (simulation.target_dt_s) the FE wheel is heavier by the added mass, which biases the
+    ratio (the roughness study adds none)."""
     v = cfg.vehicle
     need = ("chassis_mass_kg", "unsprung_mass_kg")
-    if v.rig != "quarter_car" or "profile_x_m" not in road or any(k not in checks for k in need):
+    # a cleat is a single obstacle, not a road whose damper loss per metre means anything
+    if (v.rig != "quarter_car" or cfg.road.profile == "cleat" or "profile_x_m" not in road
+            or any(k not in checks for k in need)):
         return {}
     from .quarter_car import damper_dissipation_per_m
 

@@ -41,6 +41,11 @@ ANCHORS = (
 )
 
 
+def _same(a: float, b: float) -> bool:
+    """Speeds equal, NaN (a sweep without a speed key) equal to NaN."""
+    return (math.isnan(a) and math.isnan(b)) or a == b
+
+
 def has_roughness(rows: list[dict]) -> bool:
     iris = [float(r[IRI_KEY]) for r in rows if r.get("status") == "ok" and r.get(IRI_KEY) is not None
             and math.isfinite(float(r[IRI_KEY]))]
@@ -90,7 +95,7 @@ def figure(rows: list[dict], keys: list[str], rep: Path):
             if off:
                 ax.plot([r[IRI_KEY] for r in off], [r[m] for r in off], "x", color="r", ms=7,
                         label=f"{lab}: lost contact > {CONTACT_LOSS_LIMIT:.0%} (not fitted)")
-            t = next((t for t in trends if t["speed_kmh"] == sp and t["metric"] == m), None)
+            t = next((t for t in trends if _same(t["speed_kmh"], sp) and t["metric"] == m), None)
             if t is None:
                 continue
             xs = np.linspace(0.0, t["iri_max"] * 1.05, 100)

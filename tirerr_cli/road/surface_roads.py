@@ -30,9 +30,10 @@ refused with both lengths). Of those heights:
   place, unless ``road.crg.nan_mode`` fills it as OpenCRG's own grid NaN modes do
   (``keep_last``, ``set_zero``; the file is read again with that mode). NaN beside the band
   takes the nearest height of its cross section (no tread node reaches it);
-* the datum is their mean: OpenCRG stores heights relative to the reference line, often with
-  an offset (the ASAM belgian_block's are near 2.1 m), and a constant is not roughness; left in,
-  the fade-in would turn it into a ramp.
+* an OpenCRG file's datum is their mean: OpenCRG stores heights relative to the reference
+  line, often with an offset (the ASAM belgian_block's are near 2.1 m), and a constant is not
+  roughness; left in, the fade-in would turn it into a ramp. A grid CSV's heights are heights
+  above the flat datum, as a profile CSV's are.
 
 The band decides only whether a road is refused; the heights a road gets depend on the strip
 alone (tyre.size), which the stage's inputs hash holds.
@@ -192,8 +193,12 @@ def measured_strip(cfg, sec: Sections):
         strip = RoadGrid(strip.u_m, strip.v_m, fill_nearest_along_v(strip.z_m), strip.source)
     check_heights(strip, where, offset)  # what a nan_mode filled in
     check_steps(strip, where, offset)
-    datum = float(np.mean(strip.z_m))
-    log.info("%s: heights taken relative to their mean under the tyre, %.6g m", where, datum)
+    # an OpenCRG file's heights are relative to its reference line, often with an offset: the
+    # mean is taken off; a grid CSV's are heights above the flat datum, as a profile CSV's are
+    # (a road constant across y then rolls as its profile: tests/sim/test_sim_surface_road.py)
+    datum = float(np.mean(strip.z_m)) if crg else 0.0
+    if crg:
+        log.info("%s: heights taken relative to their mean under the tyre, %.6g m", where, datum)
     return strip, datum
 
 

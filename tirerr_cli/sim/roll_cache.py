@@ -37,8 +37,9 @@ from . import static_cache
 # the tread's spread and the start's motion, plus the contact's search window (segments)
 REACH_RADII = 1.25
 EXTRA_SEGMENTS = 2
-# meta the roll phase computes from this run's road (recomputed after a hit, never restored)
-_ROAD_OWN = ("roll_end_step",)
+# meta the roll phase computes from this run's road (recomputed after a hit, never restored),
+# and the entry's own key (static_cache.save stamps it; this run's static key stays its own)
+_ROAD_OWN = ("roll_end_step", "static_key")
 
 
 def first_departure_index(z: np.ndarray) -> int:
