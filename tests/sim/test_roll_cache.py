@@ -36,8 +36,11 @@ def test_key_follows_speed_step_and_the_level_road():
                   roll_cache.roll_key("s", 60.0, 4e-6, 4000, 0.2, -0.7, 0.01, z),
                   roll_cache.roll_key("s", 60.0, 5e-6, 5000, 0.2, -0.7, 0.01, z),
                   roll_cache.roll_key("s", 60.0, 5e-6, 4000, 0.3, -0.7, 0.01, z),
-                  roll_cache.roll_key("s", 60.0, 5e-6, 4000, 0.2, -0.7, 0.01, np.zeros(101))):
+                  roll_cache.roll_key("s", 60.0, 5e-6, 4000, 0.2, -0.7, 0.01, np.zeros(101)),
+                  # a process whose own estimate of the step differs sets another contact penalty
+                  roll_cache.roll_key("s", 60.0, 5e-6, 4000, 0.2, -0.7, 0.01, z, estimate_dt_s=5e-6 * (1 + 1e-15))):
         assert other != k
+    assert roll_cache.roll_key("s", 60.0, 5e-6, 4000, 0.2, -0.7, 0.01, z, estimate_dt_s=5e-6) == k
 
 
 @pytest.mark.slow

@@ -72,10 +72,15 @@ def cut_step(roll_start_step: int, x_axle0_m: float, v_m_s: float, dt_s: float, 
 
 
 def roll_key(static_key: str, speed_kmh: float, dt_s: float, step: int, prony_window_s: float,
-             x0_m: float, dx_m: float, z_level: np.ndarray) -> str:
-    """The hash of what the flat rolling start up to `step` reads (module docstring)."""
+             x0_m: float, dx_m: float, z_level: np.ndarray, estimate_dt_s: float | None = None) -> str:
+    """The hash of what the flat rolling start up to `step` reads (module docstring): dt_s the
+    step it runs with (the loaded state's), estimate_dt_s the process's own estimate, which sets
+    the contact penalty (None: the same as dt_s)."""
+    est = dt_s if estimate_dt_s is None else estimate_dt_s
     h = hashlib.sha256()
     h.update(f"rolling start\nstatic {static_key}\nspeed {speed_kmh!r} dt {dt_s!r} step {step}\n".encode())
+    if est != dt_s:
+        h.update(f"estimate {est!r}\n".encode())
     h.update(f"prony window {prony_window_s!r}\nroad x0 {x0_m!r} dx {dx_m!r} n {len(z_level)}\n".encode())
     h.update(np.ascontiguousarray(z_level, dtype=np.float64).tobytes())
     return h.hexdigest()

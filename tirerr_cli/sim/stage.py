@@ -448,7 +448,7 @@ class SimulationRun:
         st["qc_v"][0] = st["rb_vc"][0, 2]
         self.meta["rolling_start_energy_j"] = self._transfer(m, st, self.meta["total_end_load_j"])
 
-    def _rolling_start_plan(self, m, load_end_step: int, state_x_axle_m: float):
+    def _rolling_start_plan(self, m, load_end_step: int, state_x_axle_m: float, dt_s: float):
         """(key, step) of the flat rolling start's cache entry for this run (sim/roll_cache.py),
         or None where the cache is off: no cache folder or static key, a height field, a road
         with sharp vertices, or a flat too short to hold a chunk before the road begins."""
@@ -464,20 +464,26 @@ class SimulationRun:
         x_dev = pl.x0 + pl.dx * i_dev
         m_search = int(MA.ipar[IP_MSEARCH])
         # the rolling start (_transfer) takes one step; the axle starts where the load left it
-        step = roll_cache.cut_step(load_end_step + 1, float(state_x_axle_m), self.fac.v_m_s, m.dt, x_dev,
+        step = roll_cache.cut_step(load_end_step + 1, float(state_x_axle_m), self.fac.v_m_s, dt_s, x_dev,
                                    roll_cache.reach_m(self.fac.R0_m, pl.dx, m_search), CHUNK_STEPS)
         if step is None:
             self._roll_off = "off (the road departs from level within a chunk of the start)"
             return None
-        key = roll_cache.roll_key(self._static_key, float(self.cfg.vehicle.speed_kmh), float(m.dt), step,
-                                  float(self.fac.prony_window_s), pl.x0, pl.dx, pl.z[:i_dev])
+        key = roll_cache.roll_key(self._static_key, float(self.cfg.vehicle.speed_kmh), float(dt_s), step,
+                                  float(self.fac.prony_window_s), pl.x0, pl.dx, pl.z[:i_dev],
+                                  estimate_dt_s=float(m.dt))
         self._roll_reach = (x_dev, roll_cache.node_reach_m(pl.dx, m_search))
         return key, step
 
     def _phase_roll(self, state):
         m = self._model(PhaseSpec("roll", None, "rolling", True))
         if self.meta.get("roll_start"):
-            plan = self._rolling_start_plan(m, int(state["scal"][SC_STEP]), float(state["rb_xc"][0, 0]))
+            # the roll steps with the loaded state's dt (set_state restores it), and its contact
+            # penalty follows this process's own estimate (m.dt before the state is set): both key
+            # the entry (the fast-math kernels' estimates differed by a few ulp between processes,
+            # issue 38, so the roughness study's first points could not share one)
+            dt_run = float(state["dt"]) if "dt" in state else float(m.dt)
+            plan = self._rolling_start_plan(m, int(state["scal"][SC_STEP]), float(state["rb_xc"][0, 0]), dt_run)
             hit = roll_cache.load(plan[0]) if plan is not None else None
             if hit is not None:
                 state, hist, meta = hit
