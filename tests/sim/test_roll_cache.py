@@ -44,7 +44,7 @@ def test_key_follows_speed_step_and_the_level_road():
 
 
 @pytest.mark.slow
-def test_reused_rolling_start_gives_the_same_run_bit_for_bit(tiny_chain, tmp_path, monkeypatch, run_tiny):
+def test_reused_rolling_start_gives_the_same_run_bit_for_bit(tiny_chain, tmp_path, monkeypatch, run_tiny, same_run):
     _, src = tiny_chain
     ref_hist, ref_meta, ref_res = run_tiny(tmp_path / "plain", src, ROUGH + ["road.seed=4"])
     assert ref_meta["rolling_state"].startswith("off")
@@ -55,10 +55,6 @@ def test_reused_rolling_start_gives_the_same_run_bit_for_bit(tiny_chain, tmp_pat
     assert len(list((tmp_path / "cache").glob("*.npz"))) == 2
     hist, meta, res = run_tiny(tmp_path / "seed4", src, ROUGH + ["road.seed=4"])
     assert meta["rolling_state"] == "reused"
-    assert set(hist) == set(ref_hist)
-    for k, v in ref_hist.items():
-        np.testing.assert_array_equal(hist[k], v, err_msg=k)
-    for k in ("crr_effective", "crr_signed", "crr_tyre_loss", "rr_effective_n", "fz_n"):
-        assert res[k] == ref_res[k], k
-    for k in ("roll_start_step", "roll_end_step", "initial_rolling_radius_m", "loaded_radius_m"):
-        assert meta[k] == ref_meta[k], k
+    same_run((hist, meta, res), (ref_hist, ref_meta, ref_res),
+             ("crr_effective", "crr_signed", "crr_tyre_loss", "rr_effective_n", "fz_n"),
+             ("roll_start_step", "roll_end_step", "initial_rolling_radius_m", "loaded_radius_m"))

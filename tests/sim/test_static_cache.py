@@ -41,7 +41,7 @@ def test_key_ignores_speed_and_follows_load_mesh_and_road(tmp_path):
 
 
 @pytest.mark.slow
-def test_reused_state_gives_the_same_run_bit_for_bit(tiny_chain, tmp_path, monkeypatch, run_tiny):
+def test_reused_state_gives_the_same_run_bit_for_bit(tiny_chain, tmp_path, monkeypatch, run_tiny, same_run):
     _, src = tiny_chain
     ref_hist, ref_meta, ref_res = run_tiny(tmp_path / "plain", src, SHORT + ["vehicle.speed_kmh=60"])
     assert ref_meta["static_state"] == "off"
@@ -51,13 +51,9 @@ def test_reused_state_gives_the_same_run_bit_for_bit(tiny_chain, tmp_path, monke
     assert len(list((tmp_path / "cache").glob("*.npz"))) == 1
     hist, meta, res = run_tiny(tmp_path / "p60", src, SHORT + ["vehicle.speed_kmh=60"])
     assert meta["static_state"] == "reused"
-    assert set(hist) == set(ref_hist)
-    for k, v in ref_hist.items():
-        np.testing.assert_array_equal(hist[k], v, err_msg=k)
-    for k in ("crr_effective", "crr_signed", "crr_tyre_loss", "rr_effective_n"):
-        assert res[k] == ref_res[k], k
-    for k in ("loaded_radius_m", "static_road_load_n", "initial_rolling_radius_m", "roll_end_step"):
-        assert meta[k] == ref_meta[k], k
+    same_run((hist, meta, res), (ref_hist, ref_meta, ref_res),
+             ("crr_effective", "crr_signed", "crr_tyre_loss", "rr_effective_n"),
+             ("loaded_radius_m", "static_road_load_n", "initial_rolling_radius_m", "roll_end_step"))
     # a damaged entry is not an error: the point computes its own loaded state
     for p in (tmp_path / "cache").glob("*.npz"):
         p.write_bytes(b"garbage")
