@@ -67,7 +67,18 @@ def class_means(rows: list[dict], keys: list[str], speed, metric: str) -> list[d
     return sorted(out, key=lambda d: d["iri"])
 
 
-def figure(rows: list[dict], keys: list[str], rep: Path):
+def log_iri_axis(rows: list[dict], measured: tuple[tuple[str, dict], ...]) -> bool:
+    """Whether a measured road lies past twice the largest IRI of the sweep's points."""
+    top = max((float(r[IRI_KEY]) for r in rows if r.get("status") == "ok" and r.get(IRI_KEY) is not None),
+              default=math.inf)
+    return any(float(res[IRI_KEY]) > 2 * top for _, res in measured)
+
+
+def figure(rows: list[dict], keys: list[str], rep: Path, measured: tuple[tuple[str, dict], ...] = ()):
+    """The CRR-against-IRI panels; ``measured``: (label, results.json) of runs on measured roads
+    (an OpenCRG file), each a star at its window's IRI beside the classes, never fitted. Where one
+    lies past twice the classes' largest IRI the IRI axis is logarithmic, so the classes keep
+    their room."""
     import matplotlib.pyplot as plt
 
     from ..report.html import save_figure
@@ -103,6 +114,14 @@ def figure(rows: list[dict], keys: list[str], rep: Path):
             if math.isfinite(t["quad_c"]):
                 ax.plot(xs, t["quad_a"] + t["quad_b"] * xs + t["quad_c"] * xs ** 2, ":", color=col, lw=1.2)
             ax.axhline(t["flat_value"], color=col, ls="--", lw=0.8, alpha=0.6)
+        for label, res in measured:
+            j = next((j for j, sp in enumerate(speeds) if _same(float(res.get("speed_kmh", math.nan)), sp)), None)
+            lost = float(res.get("contact_loss_fraction") or 0.0)
+            tag = f"; lost contact {lost:.0%} (not fitted)" if lost > CONTACT_LOSS_LIMIT else ""
+            ax.plot([res[IRI_KEY]], [res[m]], "*", ms=11, color=f"C{j}" if j is not None else "k",
+                    mec="r" if tag else "k", label=f"{label}{tag}")
+        if log_iri_axis(rows, measured):
+            ax.set_xscale("log")
         ax.set_title(LABELS[m], fontsize=10)
         ax.set_xlabel("IRI of the calculation window (m/km)")
         ax.set_ylabel("CRR")
