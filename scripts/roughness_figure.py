@@ -2,9 +2,9 @@
 folders): `python scripts/roughness_figure.py [ARCHIVE] [PNG] [--measured LABEL=RUN ...]`
 (defaults studies/roughness, docs/img/roughness_iri.png; RUN a run folder on a measured road
 whose results.json is drawn as a star beside the classes, not fitted). The figure is the sweep
-report's (post/sweep_roughness.py), the lines are iri_trend.csv's rows as the sweep writes them (post/iri_trend.py); then the README's
-class table: per speed and class the seeds' means with their Student-t 95 % intervals
-(post/ensemble.py), a point that lost contact for more than 1 % of its window counted apart."""
+report's (post/sweep_roughness.py), the lines are iri_trend.csv's rows as the sweep writes them
+(post/iri_trend.py); then the README's class table: per speed and class the seeds' means with
+their Student-t 95 % intervals (post/ensemble.py), a point that lost contact for more than 1 % of its window counted apart."""
 
 from __future__ import annotations
 
@@ -14,12 +14,14 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from tirerr_cli.post import sweep_archive
-from tirerr_cli.post.ensemble import t_interval
-from tirerr_cli.post.iri_trend import lifts_off, trend_rows, trend_text
-from tirerr_cli.post.sweep_roughness import figure
+import numpy as np
 
-SURFACES = {"smooth_runway": "smooth runway", **{f"iso8608_{c}": f"ISO 8608 {c}" for c in "ABCDEFGH"}}
+from tirerr_cli.post import sweep_archive
+from tirerr_cli.post.ensemble import SEED_KEY, SPEED_KEY, group_by_condition, t_interval
+from tirerr_cli.post.iri_trend import CONTACT_LOSS_LIMIT, IRI_KEY, SURFACE_KEY, lifts_off, trend_rows, trend_text
+from tirerr_cli.post.sweep_roughness import figure
+from tirerr_cli.road.psd import surface_psd
+
 TABLE_METRICS = ("crr_tyre_loss", "crr_damper", "crr_signed")
 
 
@@ -30,28 +32,31 @@ def _cell(values: list[float]) -> str:
     return f"{t['mean']:.4g} [{t['ci95_low']:.4g}, {t['ci95_high']:.4g}]"
 
 
-def class_table(rows: list[dict]) -> str:
-    """Per speed and surface: the seeds, the mean IRI, each metric's mean [95 %], the FE / linear
-    damper ratio's range and the largest contact loss; the points that lost contact for more
-    than 1 % of their window are their own row (the fits leave them out)."""
+def class_table(rows: list[dict], keys: list[str]) -> str:
+    """Per condition (speed and surface, post/ensemble.py's grouping): the seeds, the mean IRI,
+    each metric's mean [95 %], the FE / linear damper ratio's range and the largest contact loss;
+    the points that lost contact for more than CONTACT_LOSS_LIMIT of their window are their own
+    row (the fits leave them out)."""
     out = ["| km/h | road | seeds | IRI (m/km) | crr_tyre_loss [95 %] | crr_damper [95 %] | "
            "crr_signed [95 %] | FE / linear damper | contact lost (largest) |", "|---" * 9 + "|"]
-    ok = [r for r in rows if r.get("status") == "ok"]
-    for v in sorted({float(r["vehicle.speed_kmh"]) for r in ok}):
-        for s in SURFACES:
-            at = [r for r in ok if float(r["vehicle.speed_kmh"]) == v and r.get("road.surface") == s]
-            for lost, group in ((False, [r for r in at if not lifts_off(r)]), (True, [r for r in at if lifts_off(r)])):
-                if not group:
-                    continue
-                ratios = [float(r["damper_linear_ratio"]) for r in group]
-                loss = max(float(r["contact_loss_fraction"]) for r in group)
-                name = SURFACES[s] + (": contact lost > 1 % (not fitted)" if lost else "")
-                seeds = ",".join(str(r["road.seed"]) for r in sorted(group, key=lambda r: r["road.seed"]))
-                iri = sum(float(r["iri_m_per_km"]) for r in group) / len(group)
-                ratio = f"{min(ratios):.2f}" if len(ratios) == 1 else f"{min(ratios):.2f}-{max(ratios):.2f}"
-                cells = [_cell([float(r[m]) for r in group]) for m in TABLE_METRICS]
-                lost_cell = f"**{100 * loss:.1f} %**" if lost else ("0" if loss == 0 else f"{100 * loss:.2f} %")
-                out.append(f"| {v:g} | {name} | {seeds} | {iri:.2f} | " + " | ".join(cells) + f" | {ratio} | {lost_cell} |")
+    gkeys, groups = group_by_condition(rows, keys)
+    table = []
+    for cond, rs in groups.items():
+        c = dict(zip(gkeys, cond))
+        for lost in (False, True):
+            group = sorted((r for r in rs if lifts_off(r) == lost), key=lambda r: r[SEED_KEY])
+            if group:
+                table.append((float(c[SPEED_KEY]), lost, float(np.mean([r[IRI_KEY] for r in group])),
+                              c[SURFACE_KEY], group))
+    for speed, lost, iri, surface, group in sorted(table, key=lambda t: t[:3]):
+        ratios = [float(r["damper_linear_ratio"]) for r in group]
+        loss = max(float(r["contact_loss_fraction"]) for r in group)
+        name = surface_psd(surface).label + (f": contact lost > {CONTACT_LOSS_LIMIT:.0%} (not fitted)" if lost else "")
+        seeds = ",".join(str(r[SEED_KEY]) for r in group)
+        ratio = f"{min(ratios):.2f}" if len(ratios) == 1 else f"{min(ratios):.2f}-{max(ratios):.2f}"
+        cells = [_cell([float(r[m]) for r in group]) for m in TABLE_METRICS]
+        lost_cell = f"**{100 * loss:.1f} %**" if lost else ("0" if loss == 0 else f"{100 * loss:.2f} %")
+        out.append(f"| {speed:g} | {name} | {seeds} | {iri:.2f} | " + " | ".join(cells) + f" | {ratio} | {lost_cell} |")
     return "\n".join(out)
 
 
@@ -79,7 +84,7 @@ def main(archive: Path, png: Path, measured: list[str] = ()) -> None:
               f"[{t['slope_ci95_low']:.4g}, {t['slope_ci95_high']:.4g}], {trend_text(t)}, "
               f"quadratic needed: {t['quadratic_needed'] or 'n/a'}")
     print()
-    print(class_table(rows))
+    print(class_table(rows, keys))
 
 
 if __name__ == "__main__":

@@ -2,8 +2,6 @@
 the star is drawn and never fitted, and a road far rougher than the classes turns the IRI axis
 logarithmic."""
 
-import numpy as np
-
 from tirerr_cli.post import iri_trend, sweep_roughness
 
 KEYS = ["road.seed", "vehicle.speed_kmh", "road.surface"]
@@ -35,9 +33,13 @@ def test_log_axis_only_for_a_road_far_past_the_classes():
 
 def test_measured_road_is_drawn_and_not_fitted(tmp_path):
     rows = _rows()
-    before = iri_trend.trend_rows(rows, KEYS)
-    out = sweep_roughness.figure(rows, KEYS, tmp_path, (_measured(81.6),))
-    assert (tmp_path / out).stat().st_size > 10_000
-    after = iri_trend.trend_rows(rows, KEYS)
-    for a, b in zip(before, after):
-        assert np.isclose(a["slope_per_iri"], b["slope_per_iri"], rtol=0, atol=0)
+    before = [t["slope_per_iri"] for t in iri_trend.trend_rows(rows, KEYS)]
+    (bare := tmp_path / "bare").mkdir()
+    (star := tmp_path / "star").mkdir()
+    plain = (bare / sweep_roughness.figure(rows, KEYS, bare)).read_bytes()
+    # a measured road inside the classes' IRI range: the axis stays linear, only the star differs
+    drawn = (star / sweep_roughness.figure(rows, KEYS, star, (_measured(10.0),))).read_bytes()
+    assert drawn != plain
+    again = (bare / sweep_roughness.figure(rows, KEYS, bare)).read_bytes()
+    assert again == plain   # the same figure gives the same bytes: the difference is the star
+    assert [t["slope_per_iri"] for t in iri_trend.trend_rows(rows, KEYS)] == before   # fits: the points only

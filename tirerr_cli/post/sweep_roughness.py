@@ -85,6 +85,7 @@ def figure(rows: list[dict], keys: list[str], rep: Path, measured: tuple[tuple[s
 
     trends = trend_rows(rows, keys)
     speeds = sorted({t["speed_kmh"] for t in trends})
+    log_x = log_iri_axis(rows, measured)
     fig, axs = plt.subplots(2, 2, figsize=(10, 7.5))
     for ax, m in zip(axs.ravel(), METRICS):
         for j, sp in enumerate(speeds):
@@ -120,7 +121,7 @@ def figure(rows: list[dict], keys: list[str], rep: Path, measured: tuple[tuple[s
             tag = f"; lost contact {lost:.0%} (not fitted)" if lost > CONTACT_LOSS_LIMIT else ""
             ax.plot([res[IRI_KEY]], [res[m]], "*", ms=11, color=f"C{j}" if j is not None else "k",
                     mec="r" if tag else "k", label=f"{label}{tag}")
-        if log_iri_axis(rows, measured):
+        if log_x:
             ax.set_xscale("log")
         ax.set_title(LABELS[m], fontsize=10)
         ax.set_xlabel("IRI of the calculation window (m/km)")
