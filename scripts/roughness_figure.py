@@ -4,7 +4,9 @@ folders): `python scripts/roughness_figure.py [ARCHIVE] [PNG] [--measured LABEL=
 whose results.json is drawn as a star beside the classes, not fitted). The figure is the sweep
 report's (post/sweep_roughness.py), the lines are iri_trend.csv's rows as the sweep writes them
 (post/iri_trend.py); then the README's class table: per speed and class the seeds' means with
-their Student-t 95 % intervals (post/ensemble.py), a point that lost contact for more than 1 % of its window counted apart."""
+their Student-t 95 % intervals (post/ensemble.py), a point that lost contact for more than 1 % of its window counted apart;
+the slope table (iri_trend.csv's rows: per m/km and in % of the flat-road CRR, with the quadratic
+verdict) and the FE / linear damper ratio by seed, as the docs page prints them."""
 
 from __future__ import annotations
 
@@ -18,7 +20,15 @@ import numpy as np
 
 from tirerr_cli.post import sweep_archive
 from tirerr_cli.post.ensemble import SEED_KEY, SPEED_KEY, group_by_condition, t_interval
-from tirerr_cli.post.iri_trend import CONTACT_LOSS_LIMIT, IRI_KEY, SURFACE_KEY, lifts_off, trend_rows, trend_text
+from tirerr_cli.post.iri_trend import (
+    CONTACT_LOSS_LIMIT,
+    FLAT_SURFACE,
+    IRI_KEY,
+    SURFACE_KEY,
+    lifts_off,
+    trend_rows,
+    trend_text,
+)
 from tirerr_cli.post.sweep_roughness import figure
 from tirerr_cli.road.psd import surface_psd
 
@@ -60,6 +70,42 @@ def class_table(rows: list[dict], keys: list[str]) -> str:
     return "\n".join(out)
 
 
+def slope_table(trend: list[dict]) -> str:
+    """iri_trend.csv's rows (post/iri_trend.trend_rows) as the docs' table: per speed and metric the
+    points fitted, the slope per m/km [95 %], the slope in % of the flat-road CRR [95 %] (": no
+    trend" where that interval holds 0) and whether the quadratic term is needed at 95 %."""
+    out = ["| speed | metric | points | slope per m/km [95 %] | % of the flat-road CRR per m/km [95 %] | "
+           "quadratic term needed |", "|---" * 6 + "|"]
+    for t in trend:
+        lo, hi = sorted((t["slope_percent_ci95_low"], t["slope_percent_ci95_high"]))
+        flat = "" if t["slope_ci95_low"] > 0 or t["slope_ci95_high"] < 0 else ": no trend"
+        out.append(f"| {t['speed_kmh']:g} | {t['metric']} | {t['n_points']} | {t['slope_per_iri']:.2e} "
+                   f"[{t['slope_ci95_low']:.2e}, {t['slope_ci95_high']:.2e}] | {t['slope_percent_of_flat']:+.3g} "
+                   f"[{lo:+.3g}, {hi:+.3g}]{flat} | {t['quadratic_needed'] or 'n/a'} |")
+    return "\n".join(out)
+
+
+def ratio_by_seed(rows: list[dict]) -> list[str]:
+    """The FE / linear damper ratio's range per speed and seed over the rough classes that keep
+    contact, and apart the classes that lost it (the smooth runway's ratio, of a damper loss ~1e-7
+    of Fz, means nothing and is left out)."""
+    out = []
+    rough = [r for r in rows if r[SURFACE_KEY] != FLAT_SURFACE and r.get("damper_linear_ratio") is not None]
+    for speed, seed in sorted({(float(r[SPEED_KEY]), int(r[SEED_KEY])) for r in rough}):
+        at = sorted((r for r in rough if float(r[SPEED_KEY]) == speed and int(r[SEED_KEY]) == seed),
+                    key=lambda r: r[SURFACE_KEY])
+        parts = []
+        for lost in (False, True):
+            grp = [r for r in at if lifts_off(r) == lost]
+            if grp:
+                v = [float(r["damper_linear_ratio"]) for r in grp]
+                cls = ",".join(surface_psd(r[SURFACE_KEY]).label.split()[-1] for r in grp)
+                lo, hi = f"{min(v):.2f}", f"{max(v):.2f}"
+                parts.append(f"{cls}{' (contact lost)' if lost else ''} {lo if lo == hi else lo + '-' + hi}")
+        out.append(f"{speed:g} km/h seed {seed}: " + "; ".join(parts))
+    return out
+
+
 def main(archive: Path, png: Path, measured: list[str] = ()) -> None:
     recs = sweep_archive.records(archive)
     if not recs:
@@ -79,12 +125,18 @@ def main(archive: Path, png: Path, measured: list[str] = ()) -> None:
         png.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(Path(tmp) / out, png)
     print(f"{png}: {len(rows)} points, commits {sorted({c[:7] for _, _, c in recs})}")
-    for t in trend_rows(rows, keys):
+    trend = trend_rows(rows, keys)
+    for t in trend:
         print(f"{t['speed_kmh']:g} km/h {t['metric']}: slope {t['slope_per_iri']:.4g} per m/km "
               f"[{t['slope_ci95_low']:.4g}, {t['slope_ci95_high']:.4g}], {trend_text(t)}, "
               f"quadratic needed: {t['quadratic_needed'] or 'n/a'}")
     print()
     print(class_table(rows, keys))
+    print()
+    print(slope_table(trend))
+    print()
+    print("FE / linear damper ratio by seed:")
+    print("\n".join(ratio_by_seed(rows)))
 
 
 if __name__ == "__main__":
