@@ -28,11 +28,18 @@ from tirerr_cli.post.iri_trend import (
     lifts_off,
     trend_rows,
     trend_text,
+    trend_verdict,
 )
 from tirerr_cli.post.sweep_roughness import figure
 from tirerr_cli.road.psd import surface_psd
 
 TABLE_METRICS = ("crr_tyre_loss", "crr_damper", "crr_signed")
+
+
+def _span(values: list[float]) -> str:
+    """'lo-hi' at two decimals, one number where they print the same."""
+    lo, hi = f"{min(values):.2f}", f"{max(values):.2f}"
+    return lo if lo == hi else f"{lo}-{hi}"
 
 
 def _cell(values: list[float]) -> str:
@@ -63,10 +70,9 @@ def class_table(rows: list[dict], keys: list[str]) -> str:
         loss = max(float(r["contact_loss_fraction"]) for r in group)
         name = surface_psd(surface).label + (f": contact lost > {CONTACT_LOSS_LIMIT:.0%} (not fitted)" if lost else "")
         seeds = ",".join(str(r[SEED_KEY]) for r in group)
-        ratio = f"{min(ratios):.2f}" if len(ratios) == 1 else f"{min(ratios):.2f}-{max(ratios):.2f}"
         cells = [_cell([float(r[m]) for r in group]) for m in TABLE_METRICS]
         lost_cell = f"**{100 * loss:.1f} %**" if lost else ("0" if loss == 0 else f"{100 * loss:.2f} %")
-        out.append(f"| {speed:g} | {name} | {seeds} | {iri:.2f} | " + " | ".join(cells) + f" | {ratio} | {lost_cell} |")
+        out.append(f"| {speed:g} | {name} | {seeds} | {iri:.2f} | " + " | ".join(cells) + f" | {_span(ratios)} | {lost_cell} |")
     return "\n".join(out)
 
 
@@ -78,7 +84,7 @@ def slope_table(trend: list[dict]) -> str:
            "quadratic term needed |", "|---" * 6 + "|"]
     for t in trend:
         lo, hi = sorted((t["slope_percent_ci95_low"], t["slope_percent_ci95_high"]))
-        flat = "" if t["slope_ci95_low"] > 0 or t["slope_ci95_high"] < 0 else ": no trend"
+        flat = ": no trend" if trend_verdict(t) == "no trend" else ""
         out.append(f"| {t['speed_kmh']:g} | {t['metric']} | {t['n_points']} | {t['slope_per_iri']:.2e} "
                    f"[{t['slope_ci95_low']:.2e}, {t['slope_ci95_high']:.2e}] | {t['slope_percent_of_flat']:+.3g} "
                    f"[{lo:+.3g}, {hi:+.3g}]{flat} | {t['quadratic_needed'] or 'n/a'} |")
@@ -98,10 +104,9 @@ def ratio_by_seed(rows: list[dict]) -> list[str]:
         for lost in (False, True):
             grp = [r for r in at if lifts_off(r) == lost]
             if grp:
-                v = [float(r["damper_linear_ratio"]) for r in grp]
-                cls = ",".join(surface_psd(r[SURFACE_KEY]).label.split()[-1] for r in grp)
-                lo, hi = f"{min(v):.2f}", f"{max(v):.2f}"
-                parts.append(f"{cls}{' (contact lost)' if lost else ''} {lo if lo == hi else lo + '-' + hi}")
+                cls = ",".join(r[SURFACE_KEY].removeprefix("iso8608_") for r in grp)
+                parts.append(f"{cls}{' (contact lost)' if lost else ''} "
+                             f"{_span([float(r['damper_linear_ratio']) for r in grp])}")
         out.append(f"{speed:g} km/h seed {seed}: " + "; ".join(parts))
     return out
 
@@ -139,10 +144,18 @@ def main(archive: Path, png: Path, measured: list[str] = ()) -> None:
     print("\n".join(ratio_by_seed(rows)))
 
 
+def _measured_arg(m: str) -> str:
+    """LABEL=RUN with RUN a run folder holding results.json (argparse: bad input exits 2)."""
+    label, _, run = m.partition("=")
+    if not label or not run or not (Path(run) / "results.json").is_file():
+        raise argparse.ArgumentTypeError(f"{m!r}: give LABEL=RUN, RUN a run folder with a results.json")
+    return m
+
+
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("archive", nargs="?", default="studies/roughness", type=Path)
     ap.add_argument("png", nargs="?", default="docs/img/roughness_iri.png", type=Path)
-    ap.add_argument("--measured", action="append", default=[], metavar="LABEL=RUN")
+    ap.add_argument("--measured", action="append", default=[], metavar="LABEL=RUN", type=_measured_arg)
     a = ap.parse_args()
     main(a.archive, a.png, a.measured)

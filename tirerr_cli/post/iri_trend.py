@@ -152,6 +152,11 @@ def write_iri_trend_csv(root: Path, keys: list[str], rows: list[dict]) -> Path |
     return write_text(Path(root) / "iri_trend.csv", "\n".join(lines) + "\n")
 
 
+def trend_verdict(t: dict) -> str:
+    """'rises', 'falls' or 'no trend': where the slope's 95 % interval lies, for one row of trend_rows."""
+    return "rises" if t["slope_ci95_low"] > 0 else "falls" if t["slope_ci95_high"] < 0 else "no trend"
+
+
 def trend_text(t: dict) -> str:
     """'+x % of the flat-road CRR per m/km IRI [lo, hi]' for one row of trend_rows."""
     if not math.isfinite(t["slope_percent_of_flat"]):
@@ -159,7 +164,6 @@ def trend_text(t: dict) -> str:
     if not math.isfinite(t["slope_percent_ci95_low"]):
         return f"{t['slope_percent_of_flat']:+.3g} % of the flat-road CRR per m/km IRI (no interval: two points)"
     lo, hi = sorted((t["slope_percent_ci95_low"], t["slope_percent_ci95_high"]))
-    verdict = ("rises with IRI at 95 %" if t["slope_ci95_low"] > 0 else
-               "falls with IRI at 95 %" if t["slope_ci95_high"] < 0 else "no trend with IRI at 95 %")
+    verdict = f"{trend_verdict(t)} with IRI at 95 %"
     return (f"{t['slope_percent_of_flat']:+.3g} % of the flat-road CRR per m/km IRI "
             f"[{lo:+.3g}, {hi:+.3g}] ({verdict}; {t['n_points']} points)")
