@@ -76,3 +76,28 @@ def test_no_file_without_an_iri_that_varies(tmp_path):
     rows = [{"vehicle.speed_kmh": 30, "status": "ok", "iri_m_per_km": 0.2, "crr_signed": 0.004}]
     assert iri_trend.write_iri_trend_csv(tmp_path, ["vehicle.speed_kmh"], rows) is None
     assert not (tmp_path / "iri_trend.csv").exists()
+
+
+def test_seed_slopes_are_each_seeds_own_line_and_their_interval():
+    """seed_slope_rows: each seed's slope is its own least-squares line (scipy's linregress on that
+    seed's points alone), in % of the flat-road CRR that trend_rows uses; the interval is the
+    Student-t one over the seeds (n - 1 dof, computed here with scipy); a lifted point and a seed
+    with fewer than three IRIs (seed 6: the smooth runway only) are left out."""
+    rng = np.random.default_rng(11)
+    rows = _rows(rng, 60)
+    rows.append({**rows[0], "road.seed": 6})
+    rows.append({**rows[-2], "road.surface": "iso8608_E", "iri_m_per_km": 40.0, "contact_loss_fraction": 0.2,
+                 "crr_tyre_loss": 1.0})
+    flat = {t["metric"]: t for t in iri_trend.trend_rows(rows, KEYS)}["crr_tyre_loss"]["flat_crr_tyre_loss"]
+    seeds = {d["metric"]: d for d in iri_trend.seed_slope_rows(rows, KEYS)}
+    for m in iri_trend.METRICS:
+        want = []
+        for seed in range(1, 6):
+            pts = [(r["iri_m_per_km"], r[m]) for r in rows if r["road.seed"] == seed and r["contact_loss_fraction"] < 0.01]
+            want.append(100 * stats.linregress(*np.array(pts).T).slope / flat)
+        d = seeds[m]
+        assert d["n_seeds"] == 5
+        assert d["slopes_percent"] == pytest.approx(want, rel=1e-9)
+        half = stats.t.ppf(0.975, 4) * np.std(want, ddof=1) / np.sqrt(5)
+        assert d["ci95_low_percent"] == pytest.approx(np.mean(want) - half, rel=1e-9)
+        assert d["ci95_high_percent"] == pytest.approx(np.mean(want) + half, rel=1e-9)

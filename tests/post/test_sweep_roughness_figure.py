@@ -65,7 +65,7 @@ def test_docs_tables_are_the_trend_rows_and_the_seed_intervals(load_script):
         if r["road.surface"] != "iso8608_E":
             r["crr_signed"] = 0.004 + (1e-3 if (r["road.seed"] + len(r["road.surface"])) % 2 else -1e-3)
     trend = iri_trend.trend_rows(rows, KEYS)
-    lines = {ln.split(" | ")[1]: ln for ln in rf.slope_table(trend).splitlines()[2:]}
+    lines = {ln.split(" | ")[1]: ln for ln in rf.slope_table(trend, iri_trend.seed_slope_rows(rows, KEYS)).splitlines()[2:]}
     for t in trend:
         ln = lines[t["metric"]]
         assert f"| {t['n_points']} |" in ln and t["n_points"] == 8          # the two lifted points left out

@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from ..artefacts import write_text
-from .ensemble import SPEED_KEY
+from .ensemble import SEED_KEY, SPEED_KEY, t_interval
 
 METRICS = ("crr_tyre_loss", "crr_damper", "crr_signed", "crr_effective")
 IRI_KEY = "iri_m_per_km"
@@ -126,6 +126,33 @@ def trend_rows(rows: list[dict], keys: list[str]) -> list[dict]:
                 "slope_percent_ci95_low": pct(line["ci95_low"]), "slope_percent_ci95_high": pct(line["ci95_high"]),
                 "n_excluded_contact_loss": len(at) - len(kept),
             })
+    return out
+
+
+def seed_slope_rows(rows: list[dict], keys: list[str]) -> list[dict]:
+    """The slope seed by seed, per speed and metric: each seed's own least-squares line over its
+    non-lifting points, in % of the flat-road CRR (trend_rows' denominator), and the Student-t 95 %
+    interval of those slopes over the seeds (n_seeds - 1 dof). trend_rows pools every point as if
+    independent, but one seed's classes are one random road at several amplitudes (the same
+    phases), so its points share a shape; the seeds are the independent samples, and this is the
+    interval a trend has to survive. Seeds with fewer than three IRIs are left out."""
+    pooled = {(t["speed_kmh"], t["metric"]): t for t in trend_rows(rows, keys)}
+    ok = [r for r in rows if r.get("status") == "ok" and not lifts_off(r) and r.get(IRI_KEY) is not None
+          and math.isfinite(float(r[IRI_KEY]))]
+    out = []
+    for (sp, m), t in pooled.items():
+        den = t["flat_crr_tyre_loss"]
+        slopes = []
+        for seed in sorted({r[SEED_KEY] for r in ok}):
+            pts = [(float(r[IRI_KEY]), float(r[m])) for r in ok if r[SEED_KEY] == seed
+                   and (SPEED_KEY not in keys or float(r[SPEED_KEY]) == sp)
+                   and r.get(m) is not None and math.isfinite(float(r[m]))]
+            if len({x for x, _ in pts}) >= 3:
+                slopes.append(100.0 * ols(*np.array(pts).T)["slope"] / den)
+        ti = t_interval(slopes)
+        out.append({"speed_kmh": sp, "metric": m, "n_seeds": ti["n"], "slopes_percent": slopes,
+                    "mean_percent": ti["mean"], "ci95_low_percent": ti["ci95_low"],
+                    "ci95_high_percent": ti["ci95_high"]})
     return out
 
 
