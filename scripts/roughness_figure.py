@@ -27,6 +27,7 @@ from tirerr_cli.post.iri_trend import (
     SURFACE_KEY,
     lifts_off,
     seed_slope_rows,
+    seed_slope_text,
     trend_rows,
     trend_text,
     trend_verdict,
@@ -77,20 +78,16 @@ def class_table(rows: list[dict], keys: list[str]) -> str:
     return "\n".join(out)
 
 
-def slope_table(trend: list[dict], seeds: list[dict]) -> str:
+def slope_table(trend: list[dict], seeds: dict[tuple, dict]) -> str:
     """iri_trend.csv's rows (post/iri_trend.trend_rows) as the docs' table: per speed and metric the
     points fitted, the slope per m/km [95 %], the slope in % of the flat-road CRR [95 %] (": no
     trend" where that interval holds 0), whether the quadratic term is needed at 95 %, and the
-    same slope seed by seed (iri_trend.seed_slope_rows: each seed's own line, the interval over
-    the seeds, ": no trend" likewise)."""
+    same slope seed by seed (iri_trend.seed_slope_rows / seed_slope_text: each seed's own line, the
+    interval over the seeds, its verdict)."""
     out = ["| speed | metric | points | slope per m/km [95 %] | % of the flat-road CRR per m/km [95 %] | "
            "quadratic term needed | seed by seed: % per m/km [95 % over the seeds] |", "|---" * 7 + "|"]
-    by = {(d["speed_kmh"], d["metric"]): d for d in seeds}
     for t in trend:
-        d = by[(t["speed_kmh"], t["metric"])]
-        held = d["ci95_low_percent"] <= 0 <= d["ci95_high_percent"]
-        per_seed = (f"{d['mean_percent']:+.3g} [{d['ci95_low_percent']:+.3g}, {d['ci95_high_percent']:+.3g}]"
-                    f"{': no trend' if held else ''} ({d['n_seeds']} seeds)" if d["n_seeds"] >= 2 else "n/a")
+        per_seed = seed_slope_text(seeds[(t["speed_kmh"], t["metric"])]).removeprefix("seed by seed ")
         lo, hi = sorted((t["slope_percent_ci95_low"], t["slope_percent_ci95_high"]))
         flat = ": no trend" if trend_verdict(t) == "no trend" else ""
         out.append(f"| {t['speed_kmh']:g} | {t['metric']} | {t['n_points']} | {t['slope_per_iri']:.2e} "

@@ -89,7 +89,7 @@ def test_seed_slopes_are_each_seeds_own_line_and_their_interval():
     rows.append({**rows[-2], "road.surface": "iso8608_E", "iri_m_per_km": 40.0, "contact_loss_fraction": 0.2,
                  "crr_tyre_loss": 1.0})
     flat = {t["metric"]: t for t in iri_trend.trend_rows(rows, KEYS)}["crr_tyre_loss"]["flat_crr_tyre_loss"]
-    seeds = {d["metric"]: d for d in iri_trend.seed_slope_rows(rows, KEYS)}
+    seeds = {m: d for (_, m), d in iri_trend.seed_slope_rows(rows, KEYS).items()}
     for m in iri_trend.METRICS:
         want = []
         for seed in range(1, 6):
@@ -101,3 +101,9 @@ def test_seed_slopes_are_each_seeds_own_line_and_their_interval():
         half = stats.t.ppf(0.975, 4) * np.std(want, ddof=1) / np.sqrt(5)
         assert d["ci95_low_percent"] == pytest.approx(np.mean(want) - half, rel=1e-9)
         assert d["ci95_high_percent"] == pytest.approx(np.mean(want) + half, rel=1e-9)
+        verdict = "rises" if d["ci95_low_percent"] > 0 else "falls" if d["ci95_high_percent"] < 0 else "no trend"
+        assert f"({verdict} at 95 %; 5 seeds)" in iri_trend.seed_slope_text(d)
+    # the line the rows are built on: every seed sees crr_signed rise (3e-4 per m/km, noise 1e-4)
+    assert "rises at 95 %" in iri_trend.seed_slope_text(seeds["crr_signed"])
+    one = iri_trend.seed_slope_rows([r for r in rows if r["road.seed"] == 1], KEYS)
+    assert all(d["n_seeds"] == 1 and "fewer than two seeds" in iri_trend.seed_slope_text(d) for d in one.values())

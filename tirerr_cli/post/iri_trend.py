@@ -129,31 +129,42 @@ def trend_rows(rows: list[dict], keys: list[str]) -> list[dict]:
     return out
 
 
-def seed_slope_rows(rows: list[dict], keys: list[str]) -> list[dict]:
+def seed_slope_rows(rows: list[dict], keys: list[str]) -> dict[tuple, dict]:
     """The slope seed by seed, per speed and metric: each seed's own least-squares line over its
     non-lifting points, in % of the flat-road CRR (trend_rows' denominator), and the Student-t 95 %
     interval of those slopes over the seeds (n_seeds - 1 dof). trend_rows pools every point as if
     independent, but one seed's classes are one random road at several amplitudes (the same
     phases), so its points share a shape; the seeds are the independent samples, and this is the
-    interval a trend has to survive. Seeds with fewer than three IRIs are left out."""
+    interval a trend has to survive. Seeds with fewer than three IRIs are left out. Keyed by
+    trend_rows' (speed_kmh, metric)."""
     pooled = {(t["speed_kmh"], t["metric"]): t for t in trend_rows(rows, keys)}
     ok = [r for r in rows if r.get("status") == "ok" and not lifts_off(r) and r.get(IRI_KEY) is not None
           and math.isfinite(float(r[IRI_KEY]))]
-    out = []
+    out = {}
     for (sp, m), t in pooled.items():
         den = t["flat_crr_tyre_loss"]
         slopes = []
-        for seed in sorted({r[SEED_KEY] for r in ok}):
-            pts = [(float(r[IRI_KEY]), float(r[m])) for r in ok if r[SEED_KEY] == seed
+        for seed in sorted({r.get(SEED_KEY) for r in ok}, key=str):
+            pts = [(float(r[IRI_KEY]), float(r[m])) for r in ok if r.get(SEED_KEY) == seed
                    and (SPEED_KEY not in keys or float(r[SPEED_KEY]) == sp)
                    and r.get(m) is not None and math.isfinite(float(r[m]))]
             if len({x for x, _ in pts}) >= 3:
                 slopes.append(100.0 * ols(*np.array(pts).T)["slope"] / den)
         ti = t_interval(slopes)
-        out.append({"speed_kmh": sp, "metric": m, "n_seeds": ti["n"], "slopes_percent": slopes,
-                    "mean_percent": ti["mean"], "ci95_low_percent": ti["ci95_low"],
-                    "ci95_high_percent": ti["ci95_high"]})
+        out[(sp, m)] = {"speed_kmh": sp, "metric": m, "n_seeds": ti["n"], "slopes_percent": slopes,
+                        "mean_percent": ti["mean"], "ci95_low_percent": ti["ci95_low"],
+                        "ci95_high_percent": ti["ci95_high"]}
     return out
+
+
+def seed_slope_text(d: dict) -> str:
+    """'seed by seed +x % [lo, hi] (verdict at 95 %; n seeds)' for one row of seed_slope_rows."""
+    if d["n_seeds"] < 2:
+        return "seed by seed: fewer than two seeds with three IRIs"
+    lo, hi = d["ci95_low_percent"], d["ci95_high_percent"]
+    verdict = "rises" if lo > 0 else "falls" if hi < 0 else "no trend"
+    return (f"seed by seed {d['mean_percent']:+.3g} % [{lo:+.3g}, {hi:+.3g}] "
+            f"({verdict} at 95 %; {d['n_seeds']} seeds)")
 
 
 def flat_mean(rows: list[dict], metric: str) -> float:

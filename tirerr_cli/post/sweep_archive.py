@@ -183,7 +183,7 @@ def ensemble_table(archive: Path) -> str:
     the order the records' names list them, where the sweep report takes the grid's).
     Markdown; empty when the archive holds no record."""
     from .ensemble import ensemble_rows, slope_text, speed_trend, two_level_differences
-    from .iri_trend import trend_rows, trend_text
+    from .iri_trend import seed_slope_rows, seed_slope_text, trend_rows, trend_text
 
     recs = records(archive)
     if not recs:
@@ -207,12 +207,13 @@ def ensemble_table(archive: Path) -> str:
                                         *(cell(e, m) for m in cols)]) + " |")
     lines.append("")
     if "iri_m_per_km" in cols:   # CRR against IRI per speed, as iri_trend.csv gives it
+        by_seed = seed_slope_rows(rows, keys)
         for t in trend_rows(rows, keys):
             q = {"yes": "; quadratic term needed at 95 %", "no": "; quadratic term not needed at 95 %"}.get(
                 t["quadratic_needed"], "")
             lines.append(f"- {t['metric']} at {t['speed_kmh']:g} km/h against IRI: slope "
                          f"{t['slope_per_iri']:.4g} per m/km [{t['slope_ci95_low']:.4g}, {t['slope_ci95_high']:.4g}], "
-                         f"{trend_text(t)}{q}")
+                         f"{trend_text(t)}{q}; {seed_slope_text(by_seed[(t['speed_kmh'], t['metric'])])}")
     for m in ENSEMBLE_COLS:
         for cond, res in sorted(speed_trend(rows, keys, m).items(), key=lambda kv: str(kv[0])):
             lines.append(f"- {m}, {', '.join(str(c) for c in cond) or 'all'} ({res['n_seeds']} seeds with every "

@@ -20,6 +20,8 @@ from .iri_trend import (
     METRICS,
     SURFACE_KEY,
     lifts_off,
+    seed_slope_rows,
+    seed_slope_text,
     trend_rows,
     trend_text,
 )
@@ -146,12 +148,14 @@ def section(rows: list[dict], keys: list[str], rep: Path) -> str:
     out = ["<h2 id='roughness'>Rolling resistance against roughness (IRI)</h2>",
            f"<figure><img src='{png}' alt='{html.escape(cap)}'><figcaption>{html.escape(cap)}</figcaption></figure>"]
     trs = trend_rows(rows, keys)
+    by_seed = seed_slope_rows(rows, keys)
     items = []
     for t in trs:
         q = ({"yes": "the quadratic term is needed at 95 %", "no": "the quadratic term is not needed at 95 %"}
              .get(t["quadratic_needed"], "no quadratic verdict (too few points)"))
         sp = f"{t['speed_kmh']:g} km/h: " if math.isfinite(t["speed_kmh"]) else ""
-        items.append(f"<li>{sp}{html.escape(LABELS[t['metric']])}: {html.escape(trend_text(t))}; {q}"
+        items.append(f"<li>{sp}{html.escape(LABELS[t['metric']])}: {html.escape(trend_text(t))}; "
+                     f"{html.escape(seed_slope_text(by_seed[(t['speed_kmh'], t['metric'])]))}; {q}"
                      f"{'; ' + str(t['n_excluded_contact_loss']) + ' point(s) left out (lost contact)' if t['n_excluded_contact_loss'] else ''}.</li>")
     out.append("<ul>" + "".join(items) + "</ul>")
     out.append("<p>Anchors (their quantities, with their sources):</p><ul>"
